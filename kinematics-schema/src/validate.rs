@@ -1,0 +1,842 @@
+//! TOML text -> [`RobotModel`], collecting every problem with its position.
+
+use std::collections::HashMap;
+use std::ops::Range;
+
+use toml::Spanned;
+use toml::de::{DeTable, DeValue};
+
+use crate::diagnostics::{Diagnostic, Diagnostics};
+use crate::expr::{self, NameValue};
+use crate::model::*;
+
+type Value<'a> = Spanned<DeValue<'a>>;
+
+struct Ctx<'s> {
+    file: &'s str,
+    source: &'s str,
+    diags: Vec<Diagnostic>,
+}
+
+impl Ctx<'_> {
+    fn error(&mut self, span: Range<usize>, message: impl Into<String>) {
+        self.diags
+            .push(Diagnostic::at(self.file, self.source, span, message));
+    }
+
+    /// Reports keys of `table` not in `allowed`.
+    fn check_keys(&mut self, table: &DeTable<'_>, allowed: &[&str], context: &str) {
+        for key in table.keys() {
+            if !allowed.contains(&key.get_ref().as_ref()) {
+                self.error(
+                    key.span(),
+                    format!(
+                        "unknown key `{}` in {context} (expected one of: {})",
+                        key.get_ref(),
+                        allowed.join(", ")
+                    ),
+                );
+            }
+        }
+    }
+
+    fn string<'v>(&mut self, value: &'v Value<'_>, what: &str) -> Option<&'v str> {
+        match value.get_ref() {
+            DeValue::String(s) => Some(s.as_ref()),
+            other => {
+                self.error(
+                    value.span(),
+                    format!("{what} must be a string, found {}", other.type_str()),
+                );
+                None
+            }
+        }
+    }
+
+    /// A finite number (integer or float).
+    fn number(&mut self, value: &Value<'_>, what: &str) -> Option<f64> {
+        let parsed = match value.get_ref() {
+            DeValue::Integer(i) => {
+                let digits = i.as_str().replace('_', "");
+                let (neg, body) = match digits.strip_prefix('-') {
+                    Some(rest) => (true, rest.to_string()),
+                    None => (false, digits.trim_start_matches('+').to_string()),
+                };
+                let body = body
+                    .trim_start_matches("0x")
+                    .trim_start_matches("0o")
+                    .trim_start_matches("0b");
+                i64::from_str_radix(body, i.radix())
+                    .ok()
+                    .map(|v| if neg { -(v as f64) } else { v as f64 })
+            }
+            DeValue::Float(f) => f.as_str().replace('_', "").parse::<f64>().ok(),
+            other => {
+                self.error(
+                    value.span(),
+                    format!("{what} must be a number, found {}", other.type_str()),
+                );
+                return None;
+            }
+        };
+        match parsed {
+            Some(x) if x.is_finite() => Some(x),
+            Some(x) => {
+                self.error(
+                    value.span(),
+                    format!("{what} must be a finite number, found {x}"),
+                );
+                None
+            }
+            None => {
+                self.error(value.span(), format!("{what}: cannot read number"));
+                None
+            }
+        }
+    }
+
+    /// A `[a, b]` pair of finite numbers.
+    fn pair(&mut self, value: &Value<'_>, what: &str) -> Option<(f64, f64)> {
+        match value.get_ref() {
+            DeValue::Array(items) if items.len() == 2 => {
+                let a = self.number(&items[0], what);
+                let b = self.number(&items[1], what);
+                Some((a?, b?))
+            }
+            _ => {
+                self.error(value.span(), format!("{what} must be an array [min, max]"));
+                None
+            }
+        }
+    }
+
+    fn triple(&mut self, value: &Value<'_>, what: &str) -> Option<[f64; 3]> {
+        match value.get_ref() {
+            DeValue::Array(items) if items.len() == 3 => {
+                let x = self.number(&items[0], what);
+                let y = self.number(&items[1], what);
+                let z = self.number(&items[2], what);
+                Some([x?, y?, z?])
+            }
+            _ => {
+                self.error(value.span(), format!("{what} must be an array of 3 numbers"));
+                None
+            }
+        }
+    }
+
+    fn table<'v, 'a>(&mut self, value: &'v Value<'a>, what: &str) -> Option<&'v DeTable<'a>> {
+        match value.get_ref() {
+            DeValue::Table(t) => Some(t),
+            other => {
+                self.error(
+                    value.span(),
+                    format!("{what} must be a table, found {}", other.type_str()),
+                );
+                None
+            }
+        }
+    }
+
+    fn array_of_tables<'v, 'a>(
+        &mut self,
+        value: &'v Value<'a>,
+        what: &str,
+    ) -> Vec<(&'v DeTable<'a>, Range<usize>)> {
+        match value.get_ref() {
+            DeValue::Array(items) => items
+                .iter()
+                .filter_map(|item| self.table(item, what).map(|t| (t, item.span())))
+                .collect(),
+            other => {
+                self.error(
+                    value.span(),
+                    format!(
+                        "{what} must be an array of tables ([[{what}]]), found {}",
+                        other.type_str()
+                    ),
+                );
+                Vec::new()
+            }
+        }
+    }
+}
+
+fn get<'v, 'a>(table: &'v DeTable<'a>, key: &str) -> Option<&'v Value<'a>> {
+    table
+        .iter()
+        .find(|(k, _)| k.get_ref().as_ref() == key)
+        .map(|(_, v)| v)
+}
+
+fn is_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// Byte offset of the first character inside a TOML string whose value starts at `span.start`.
+fn string_content_start(source: &str, span: &Range<usize>) -> usize {
+    let rest = &source[span.start.min(source.len())..];
+    if rest.starts_with("\"\"\"") || rest.starts_with("'''") {
+        span.start + 3
+    } else {
+        span.start + 1
+    }
+}
+
+#[derive(Clone, Copy, PartialEq)]
+enum AngleUnit {
+    Degrees,
+    Radians,
+}
+
+impl AngleUnit {
+    fn to_rad(self, x: f64) -> f64 {
+        match self {
+            AngleUnit::Degrees => x.to_radians(),
+            AngleUnit::Radians => x,
+        }
+    }
+}
+
+/// Where each joint is used: (row, column) pairs.
+type Uses = Vec<Vec<(usize, Column)>>;
+
+pub(crate) fn parse(source: &str, file: &str) -> Result<RobotModel, Diagnostics> {
+    let mut cx = Ctx {
+        file,
+        source,
+        diags: Vec::new(),
+    };
+    let doc = match DeTable::parse(source) {
+        Ok(doc) => doc,
+        Err(e) => {
+            let span = e.span().unwrap_or(0..0);
+            let message = format!("invalid TOML: {}", e.message().trim());
+            return Err(Diagnostics::single(Diagnostic::at(file, source, span, message)));
+        }
+    };
+    let doc = doc.get_ref();
+    cx.check_keys(
+        doc,
+        &[
+            "robot",
+            "parameters",
+            "joints",
+            "rows",
+            "base",
+            "tool",
+            "ranges",
+            "ik",
+        ],
+        "the top level",
+    );
+
+    // [robot]
+    let mut name = String::new();
+    let mut description = String::new();
+    let mut convention = Convention::Modified;
+    let mut unit = AngleUnit::Degrees;
+    match get(doc, "robot").and_then(|v| cx.table(v, "[robot]")) {
+        Some(robot) => {
+            cx.check_keys(
+                robot,
+                &["name", "description", "convention", "angle_unit"],
+                "[robot]",
+            );
+            match get(robot, "name") {
+                Some(v) => {
+                    if let Some(s) = cx.string(v, "robot name") {
+                        if s.trim().is_empty() {
+                            cx.error(v.span(), "robot name must not be empty");
+                        }
+                        name = s.to_string();
+                    }
+                }
+                None => cx.error(0..0, "missing `name` in [robot]"),
+            }
+            if let Some(v) = get(robot, "description")
+                && let Some(s) = cx.string(v, "description")
+            {
+                description = s.to_string();
+            }
+            if let Some(v) = get(robot, "convention")
+                && let Some(s) = cx.string(v, "convention")
+            {
+                match s {
+                    "modified" | "craig" => convention = Convention::Modified,
+                    "standard" => convention = Convention::Standard,
+                    other => cx.error(
+                        v.span(),
+                        format!(
+                            "unknown convention `{other}` (expected \"modified\" or \"standard\")"
+                        ),
+                    ),
+                }
+            }
+            if let Some(v) = get(robot, "angle_unit")
+                && let Some(s) = cx.string(v, "angle_unit")
+            {
+                match s {
+                    "degrees" | "deg" => unit = AngleUnit::Degrees,
+                    "radians" | "rad" => unit = AngleUnit::Radians,
+                    other => cx.error(
+                        v.span(),
+                        format!(
+                            "unknown angle unit `{other}` (expected \"degrees\" or \"radians\")"
+                        ),
+                    ),
+                }
+            }
+        }
+        None => {
+            if get(doc, "robot").is_none() {
+                cx.error(0..0, "missing [robot] section (with at least `name`)");
+            }
+        }
+    }
+
+    // Names declared so far, for duplicate detection: name -> span of first declaration.
+    let mut declared: HashMap<String, Range<usize>> = HashMap::new();
+    let mut declare = |cx: &mut Ctx<'_>, name: &str, span: Range<usize>, what: &str| -> bool {
+        if !is_identifier(name) {
+            cx.error(
+                span,
+                format!("{what} name `{name}` is not an identifier ([A-Za-z_][A-Za-z0-9_]*)"),
+            );
+            return false;
+        }
+        if let Some(first) = declared.get(name) {
+            let (line, col) = crate::diagnostics::line_column(cx.source, first.start);
+            cx.error(
+                span,
+                format!("duplicate name `{name}` (first declared at {line}:{col})"),
+            );
+            return false;
+        }
+        declared.insert(name.to_string(), span);
+        true
+    };
+
+    // [parameters]
+    let mut parameters = Vec::new();
+    if let Some(v) = get(doc, "parameters")
+        && let Some(t) = cx.table(v, "[parameters]")
+    {
+        let mut entries: Vec<_> = t.iter().collect();
+        entries.sort_by_key(|(k, _)| k.span().start);
+        for (k, v) in entries {
+            let pname = k.get_ref().to_string();
+            let ok = declare(&mut cx, &pname, k.span(), "parameter");
+            if let Some(x) = cx.number(v, &format!("parameter `{pname}`"))
+                && ok
+            {
+                parameters.push(Parameter {
+                    name: pname,
+                    value: x,
+                });
+            }
+        }
+    }
+
+    // [[joints]]
+    let mut joints: Vec<Joint> = Vec::new();
+    let mut joint_spans: Vec<Range<usize>> = Vec::new();
+    match get(doc, "joints") {
+        Some(v) => {
+            for (t, span) in cx.array_of_tables(v, "joints") {
+                cx.check_keys(t, &["name", "kind", "limits"], "[[joints]]");
+                let jname = match get(t, "name") {
+                    Some(v) => cx.string(v, "joint name").map(|s| (s.to_string(), v.span())),
+                    None => {
+                        cx.error(span.clone(), "joint is missing `name`");
+                        None
+                    }
+                };
+                let kind = match get(t, "kind") {
+                    Some(v) => match cx.string(v, "joint kind") {
+                        Some("revolute") => Some(JointKind::Revolute),
+                        Some("prismatic") => Some(JointKind::Prismatic),
+                        Some(other) => {
+                            cx.error(
+                                v.span(),
+                                format!(
+                                    "unknown joint kind `{other}` (expected \"revolute\" or \"prismatic\")"
+                                ),
+                            );
+                            None
+                        }
+                        None => None,
+                    },
+                    None => {
+                        cx.error(span.clone(), "joint is missing `kind`");
+                        None
+                    }
+                };
+                let limits = get(t, "limits").and_then(|v| {
+                    let (lo, hi) = limit_pair(&mut cx, v)?;
+                    if lo > hi {
+                        cx.error(
+                            v.span(),
+                            format!("joint limits have min > max: [{lo}, {hi}]"),
+                        );
+                        return None;
+                    }
+                    Some((lo, hi))
+                });
+                if let (Some((jname, nspan)), Some(kind)) = (jname, kind)
+                    && declare(&mut cx, &jname, nspan.clone(), "joint")
+                {
+                    let limits = limits.map(|(lo, hi)| match kind {
+                        JointKind::Revolute => Limits {
+                            min: unit.to_rad(lo),
+                            max: unit.to_rad(hi),
+                        },
+                        JointKind::Prismatic => Limits { min: lo, max: hi },
+                    });
+                    joints.push(Joint {
+                        name: jname,
+                        kind,
+                        limits,
+                    });
+                    joint_spans.push(nspan);
+                }
+            }
+        }
+        None => cx.error(0..0, "missing [[joints]]: declare each joint variable"),
+    }
+
+    // [[rows]]
+    let mut rows: Vec<DhRow> = Vec::new();
+    let mut row_spans: Vec<Range<usize>> = Vec::new();
+    let mut uses: Uses = vec![Vec::new(); joints.len()];
+    match get(doc, "rows") {
+        Some(v) => {
+            for (t, span) in cx.array_of_tables(v, "rows") {
+                cx.check_keys(t, &["label", "alpha", "a", "theta", "d"], "[[rows]]");
+                let index = rows.len();
+                let label = match get(t, "label") {
+                    Some(v) => match v.get_ref() {
+                        DeValue::String(s) => s.to_string(),
+                        DeValue::Integer(i) => i.as_str().to_string(),
+                        other => {
+                            cx.error(
+                                v.span(),
+                                format!(
+                                    "row label must be a string or integer, found {}",
+                                    other.type_str()
+                                ),
+                            );
+                            (index + 1).to_string()
+                        }
+                    },
+                    None => (index + 1).to_string(),
+                };
+                if rows.iter().any(|r| r.label == label) {
+                    let at = get(t, "label").map_or(span.clone(), |v| v.span());
+                    cx.error(at, format!("duplicate row label `{label}`"));
+                }
+                let mut cells: [Affine; 4] = Default::default();
+                for (ci, column) in Column::ALL.into_iter().enumerate() {
+                    match get(t, column.key()) {
+                        Some(v) => {
+                            if let Some(e) =
+                                cell(&mut cx, v, column, &joints, &parameters, unit, index, &mut uses)
+                            {
+                                cells[ci] = e;
+                            }
+                        }
+                        None => cx.error(
+                            span.clone(),
+                            format!(
+                                "row `{label}` is missing `{}` (write 0 for a zero entry)",
+                                column.key()
+                            ),
+                        ),
+                    }
+                }
+                let [alpha, a, theta, d] = cells;
+                rows.push(DhRow {
+                    label,
+                    alpha,
+                    a,
+                    theta,
+                    d,
+                });
+                row_spans.push(span);
+            }
+        }
+        None => cx.error(0..0, "missing [[rows]]: the DH table"),
+    }
+
+    for (j, joint) in joints.iter().enumerate() {
+        if uses[j].is_empty() {
+            cx.error(
+                joint_spans[j].clone(),
+                format!("joint `{}` is declared but never used in the DH rows", joint.name),
+            );
+        }
+    }
+
+    let base = get(doc, "base").and_then(|v| fixed_transform(&mut cx, v, "[base]", unit));
+    let tool = get(doc, "tool").and_then(|v| fixed_transform(&mut cx, v, "[tool]", unit));
+
+    // [ranges.<name>]
+    let mut ranges = Vec::new();
+    if let Some(v) = get(doc, "ranges")
+        && let Some(t) = cx.table(v, "[ranges]")
+    {
+        let mut entries: Vec<_> = t.iter().collect();
+        entries.sort_by_key(|(k, _)| k.span().start);
+        for (k, v) in entries {
+            let Some(rt) = cx.table(v, &format!("[ranges.{}]", k.get_ref())) else {
+                continue;
+            };
+            let mut bounds = Vec::new();
+            let mut entries: Vec<_> = rt.iter().collect();
+            entries.sort_by_key(|(k, _)| k.span().start);
+            for (jk, jv) in entries {
+                let Some(j) = joints.iter().position(|jt| jt.name == jk.get_ref().as_ref())
+                else {
+                    cx.error(
+                        jk.span(),
+                        format!("unknown joint `{}` in [ranges.{}]", jk.get_ref(), k.get_ref()),
+                    );
+                    continue;
+                };
+                if let Some((lo, hi)) = cx.pair(jv, "range") {
+                    if lo > hi {
+                        cx.error(jv.span(), format!("range has min > max: [{lo}, {hi}]"));
+                        continue;
+                    }
+                    let conv = |x: f64| match joints[j].kind {
+                        JointKind::Revolute => unit.to_rad(x),
+                        JointKind::Prismatic => x,
+                    };
+                    bounds.push((
+                        j,
+                        Limits {
+                            min: conv(lo),
+                            max: conv(hi),
+                        },
+                    ));
+                }
+            }
+            bounds.sort_by_key(|(j, _)| *j);
+            ranges.push(NamedRange {
+                name: k.get_ref().to_string(),
+                bounds,
+            });
+        }
+    }
+
+    let ik = get(doc, "ik").and_then(|v| ik_spec(&mut cx, v, &rows, &joints, &uses, convention));
+
+    if cx.diags.is_empty() {
+        Ok(RobotModel {
+            name,
+            description,
+            convention,
+            joints,
+            parameters,
+            rows,
+            base,
+            tool,
+            ranges,
+            ik,
+        })
+    } else {
+        let mut items = cx.diags;
+        items.sort_by_key(|d| (d.line, d.column));
+        Err(Diagnostics { items })
+    }
+}
+
+/// One DH cell: a number or an affine expression string.
+#[allow(clippy::too_many_arguments)]
+fn cell(
+    cx: &mut Ctx<'_>,
+    value: &Value<'_>,
+    column: Column,
+    joints: &[Joint],
+    parameters: &[Parameter],
+    unit: AngleUnit,
+    row: usize,
+    uses: &mut Uses,
+) -> Option<Affine> {
+    let to_si = |x: f64| if column.is_angle() { unit.to_rad(x) } else { x };
+    if let DeValue::String(text) = value.get_ref() {
+        let start = string_content_start(cx.source, &value.span());
+        let resolve = |name: &str| -> Option<NameValue> {
+            if joints.iter().any(|j| j.name == name) {
+                Some(NameValue::Variable)
+            } else {
+                parameters
+                    .iter()
+                    .find(|p| p.name == name)
+                    .map(|p| NameValue::Constant(p.value))
+            }
+        };
+        let lin = match expr::parse(text, &resolve) {
+            Ok(lin) => lin,
+            Err(e) => {
+                let at = start + e.offset;
+                cx.error(at..at + 1, format!("in `{}`: {}", column.key(), e.message));
+                return None;
+            }
+        };
+        let mut ok = true;
+        if !lin.constant.is_finite() {
+            cx.error(value.span(), "expression value is not finite");
+            ok = false;
+        }
+        let mut terms = Vec::new();
+        for t in &lin.terms {
+            let j = joints
+                .iter()
+                .position(|jt| jt.name == t.name)
+                .expect("resolver only admits joints as variables");
+            let at = start + t.offset;
+            let misplaced = match joints[j].kind {
+                JointKind::Revolute if !column.is_angle() => Some("revolute"),
+                JointKind::Prismatic if column.is_angle() => Some("prismatic"),
+                _ => None,
+            };
+            if let Some(kind) = misplaced {
+                let (needs, col_kind) = if column.is_angle() {
+                    ("a length column (`a` or `d`)", "an angle")
+                } else {
+                    ("an angle column (`alpha` or `theta`)", "a length")
+                };
+                cx.error(
+                    at..at + t.name.len(),
+                    format!(
+                        "{kind} joint `{}` used in `{}`, which is {col_kind}; a {kind} variable belongs in {needs}",
+                        t.name,
+                        column.key()
+                    ),
+                );
+                ok = false;
+                continue;
+            }
+            if !t.coeff.is_finite() {
+                cx.error(at..at + 1, format!("coefficient of `{}` is not finite", t.name));
+                ok = false;
+                continue;
+            }
+            uses[j].push((row, column));
+            if t.coeff != 0.0 {
+                terms.push(Term {
+                    joint: j,
+                    coeff: t.coeff,
+                });
+            }
+        }
+        terms.sort_by_key(|t| t.joint);
+        ok.then(|| Affine {
+            constant: to_si(lin.constant),
+            terms,
+        })
+    } else {
+        cx.number(value, &format!("`{}`", column.key()))
+            .map(|x| Affine::constant(to_si(x)))
+    }
+}
+
+/// Joint limits: `[min, max]`, or a table `{ min = .., max = .. }` where a missing side is
+/// unbounded (e.g. `{ min = 0 }` for a prismatic joint that must stay non-negative).
+fn limit_pair(cx: &mut Ctx<'_>, v: &Value<'_>) -> Option<(f64, f64)> {
+    match v.get_ref() {
+        DeValue::Table(t) => {
+            cx.check_keys(t, &["min", "max"], "joint limits");
+            let lo = match get(t, "min") {
+                Some(x) => cx.number(x, "joint limit `min`")?,
+                None => f64::NEG_INFINITY,
+            };
+            let hi = match get(t, "max") {
+                Some(x) => cx.number(x, "joint limit `max`")?,
+                None => f64::INFINITY,
+            };
+            Some((lo, hi))
+        }
+        _ => cx.pair(v, "joint limits"),
+    }
+}
+
+fn fixed_transform(
+    cx: &mut Ctx<'_>,
+    value: &Value<'_>,
+    what: &str,
+    unit: AngleUnit,
+) -> Option<FixedTransform> {
+    let t = cx.table(value, what)?;
+    cx.check_keys(t, &["xyz", "rpy"], what);
+    let xyz = match get(t, "xyz") {
+        Some(v) => cx.triple(v, &format!("{what} xyz"))?,
+        None => [0.0; 3],
+    };
+    let rpy = match get(t, "rpy") {
+        Some(v) => cx.triple(v, &format!("{what} rpy"))?,
+        None => [0.0; 3],
+    };
+    let [r, p, y] = rpy.map(|a| unit.to_rad(a));
+    let (sr, cr) = r.sin_cos();
+    let (sp, cp) = p.sin_cos();
+    let (sy, cy) = y.sin_cos();
+    // R = Rz(yaw) Ry(pitch) Rx(roll).
+    let rotation = [
+        [cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr],
+        [sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr],
+        [-sp, cp * sr, cp * cr],
+    ];
+    Some(FixedTransform {
+        rotation,
+        translation: xyz,
+    })
+}
+
+fn ik_spec(
+    cx: &mut Ctx<'_>,
+    value: &Value<'_>,
+    rows: &[DhRow],
+    joints: &[Joint],
+    uses: &Uses,
+    convention: Convention,
+) -> Option<IkSpec> {
+    let t = cx.table(value, "[ik]")?;
+    cx.check_keys(t, &["forearm", "arm", "wrist", "whole"], "[ik]");
+    let mut ok = true;
+    let forearm = match get(t, "forearm") {
+        Some(v) => cx.string(v, "[ik] forearm").map(|s| (s.to_string(), v.span())),
+        None => {
+            cx.error(value.span(), "[ik] is missing `forearm` (the label of the last arm row)");
+            None
+        }
+    };
+    let mut forearm_row = None;
+    let mut split_theta = false;
+    if let Some((text, span)) = forearm {
+        let (label, split) = match text.strip_suffix(":theta") {
+            Some(l) => (l, true),
+            None => (text.as_str(), false),
+        };
+        match rows.iter().position(|r| r.label == label) {
+            Some(i) => {
+                forearm_row = Some(i);
+                split_theta = split;
+                if split && convention != Convention::Modified {
+                    cx.error(
+                        span.clone(),
+                        "`:theta` forearm split is defined for modified DH only",
+                    );
+                    ok = false;
+                }
+                if i + 1 >= rows.len() && !split {
+                    cx.error(span, format!("forearm row `{label}` is the last row: the wrist would have no rows"));
+                    ok = false;
+                }
+            }
+            None => {
+                let labels: Vec<_> = rows.iter().map(|r| r.label.as_str()).collect();
+                cx.error(
+                    span,
+                    format!(
+                        "[ik] forearm names row `{label}`, which does not exist (rows: {})",
+                        labels.join(", ")
+                    ),
+                );
+                ok = false;
+            }
+        }
+    }
+    let arm = get(t, "arm").and_then(|v| {
+        let s = cx.string(v, "[ik] arm")?;
+        let solver = match s {
+            "cartesian" => ArmSolver::Cartesian,
+            "cylindrical1" => ArmSolver::Cylindrical1,
+            "cylindrical2" => ArmSolver::Cylindrical2,
+            "spherical" => ArmSolver::Spherical,
+            "articulated" => ArmSolver::Articulated,
+            "puma" => ArmSolver::Puma,
+            other => {
+                cx.error(v.span(), format!("unknown [ik] arm solver `{other}` (expected cartesian, cylindrical1, cylindrical2, spherical, articulated or puma)"));
+                return None;
+            }
+        };
+        Some(solver)
+    });
+    if get(t, "arm").is_none() {
+        cx.error(value.span(), "[ik] is missing `arm`");
+    }
+    let wrist = get(t, "wrist").and_then(|v| {
+        let s = cx.string(v, "[ik] wrist")?;
+        match s {
+            "duj" => Some(WristSolver::Duj),
+            "spherical" => Some(WristSolver::Spherical),
+            other => {
+                cx.error(
+                    v.span(),
+                    format!("unknown [ik] wrist solver `{other}` (expected duj or spherical)"),
+                );
+                None
+            }
+        }
+    });
+    if get(t, "wrist").is_none() {
+        cx.error(value.span(), "[ik] is missing `wrist`");
+    }
+    let whole = match get(t, "whole") {
+        Some(v) => match cx.string(v, "[ik] whole") {
+            Some("cartesian-duj") => Some(WholeSolver::CartesianDuj),
+            Some("cylindrical2-duj") => Some(WholeSolver::Cylindrical2Duj),
+            Some(other) => {
+                cx.error(v.span(), format!("unknown [ik] whole-robot solver `{other}` (expected cartesian-duj or cylindrical2-duj)"));
+                ok = false;
+                None
+            }
+            None => {
+                ok = false;
+                None
+            }
+        },
+        None => None,
+    };
+    let forearm_row = forearm_row?;
+    // Which side each joint is on.
+    let mut arm_joints = Vec::new();
+    let mut wrist_joints = Vec::new();
+    for (j, joint) in joints.iter().enumerate() {
+        let on_arm = |&(row, col): &(usize, Column)| {
+            row < forearm_row || (row == forearm_row && !(split_theta && col == Column::Theta))
+        };
+        let arm_side = uses[j].iter().any(on_arm);
+        let wrist_side = uses[j].iter().any(|u| !on_arm(u));
+        if arm_side && wrist_side {
+            cx.error(
+                value.span(),
+                format!(
+                    "[ik]: joint `{}` is used on both sides of the forearm frame",
+                    joint.name
+                ),
+            );
+            ok = false;
+        } else if arm_side {
+            arm_joints.push(j);
+        } else if wrist_side {
+            wrist_joints.push(j);
+        }
+    }
+    if !ok {
+        return None;
+    }
+    Some(IkSpec {
+        forearm_row,
+        split_theta,
+        arm: arm?,
+        wrist: wrist?,
+        whole,
+        arm_joints,
+        wrist_joints,
+    })
+}

@@ -1,0 +1,131 @@
+//! The [`Kinematics`] trait: what every robot offers, generated or interpreted.
+//!
+//! Frames: the base frame is the frame before the first DH row (times the optional fixed
+//! `[base]` transform); the last frame is the last DH row's frame (times the optional `[tool]`
+//! transform), the paper's `{H}`. Units: metres and radians. Poses are homogeneous 4×4
+//! matrices `T_base_last` (the last frame expressed in the base frame).
+//!
+//! The geometric Jacobian is 6×n, rows `(vx, vy, vz, ωx, ωy, ωz)`: the linear velocity of the
+//! last frame's origin and the angular velocity, both in the base frame; columns in joint
+//! declaration order. Buffers are column-major (nalgebra's layout): entry `(row, col)` is at
+//! `col * 6 + row`.
+
+use nalgebra::{Dyn, Matrix4, OMatrix, U6};
+
+use crate::error::KinematicsError;
+use crate::model::RobotModel;
+
+/// A 6×n geometric Jacobian (rows `[v; ω]`, base frame).
+pub type Jacobian = OMatrix<f64, U6, Dyn>;
+
+/// Forward kinematics, Jacobian and determinant of one robot.
+///
+/// The `*_unchecked` methods are the hot-path primitives: they require `q.len() == self.dof()`
+/// (and `out.len() == 6 * self.dof()`), and panic on a length mismatch as slice indexing does.
+/// Non-finite joint values propagate as NaN. The checked methods ([`Kinematics::fk`],
+/// [`Kinematics::jacobian`], [`Kinematics::det`], ...) validate their input and return a
+/// [`KinematicsError`] instead.
+pub trait Kinematics: Send + Sync {
+    /// The validated model: name, joints, limits, named ranges, DH table, `[ik]` section.
+    fn model(&self) -> &RobotModel;
+
+    /// Pose of the last frame in the base frame, `T_base_last`. See the trait docs for the
+    /// precondition on `q`.
+    fn fk_unchecked(&self, q: &[f64]) -> Matrix4<f64>;
+
+    /// Writes the 6×n Jacobian, column-major, into `out` (`out.len() == 6 * dof`).
+    fn jacobian_unchecked(&self, q: &[f64], out: &mut [f64]);
+
+    /// Determinant of the 6×6 Jacobian. Meaningless (NaN) if `dof != 6`.
+    fn det_unchecked(&self, q: &[f64]) -> f64;
+
+    /// Pose of the forearm frame `{F}` in the base frame (`T_base_F`, base transform included),
+    /// over the arm rows of the `[ik]` section; `None` without one.
+    fn forearm_unchecked(&self, q: &[f64]) -> Option<Matrix4<f64>>;
+
+    /// Pose of the last frame in the forearm frame (`T_F_last`, tool transform included),
+    /// over the wrist rows of the `[ik]` section; `None` without one.
+    fn wrist_unchecked(&self, q: &[f64]) -> Option<Matrix4<f64>>;
+
+    /// Robot name.
+    fn name(&self) -> &str {
+        &self.model().name
+    }
+
+    /// Number of joints.
+    fn dof(&self) -> usize {
+        self.model().joints.len()
+    }
+
+    /// Checks length and finiteness of a joint vector.
+    fn check_joints(&self, q: &[f64]) -> Result<(), KinematicsError> {
+        let model = self.model();
+        if q.len() != model.joints.len() {
+            return Err(KinematicsError::JointCount {
+                robot: model.name.clone(),
+                expected: model.joints.len(),
+                got: q.len(),
+            });
+        }
+        if let Some((index, &value)) = q.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+            return Err(KinematicsError::NonFiniteJoint {
+                index,
+                name: model.joints[index].name.clone(),
+                value,
+            });
+        }
+        Ok(())
+    }
+
+    /// Checked forward kinematics: `T_base_last` for the joint vector `q` (metres, radians).
+    fn fk(&self, q: &[f64]) -> Result<Matrix4<f64>, KinematicsError> {
+        self.check_joints(q)?;
+        Ok(self.fk_unchecked(q))
+    }
+
+    /// Checked 6×n geometric Jacobian (rows `[v; ω]` of the last frame's origin, base frame).
+    fn jacobian(&self, q: &[f64]) -> Result<Jacobian, KinematicsError> {
+        self.check_joints(q)?;
+        let mut j = Jacobian::zeros(q.len());
+        self.jacobian_unchecked(q, j.as_mut_slice());
+        Ok(j)
+    }
+
+    /// Checked Jacobian determinant; an error unless the robot has 6 joints.
+    fn det(&self, q: &[f64]) -> Result<f64, KinematicsError> {
+        self.check_joints(q)?;
+        if self.dof() != 6 {
+            return Err(KinematicsError::NotSquare {
+                robot: self.name().to_string(),
+                dof: self.dof(),
+            });
+        }
+        Ok(self.det_unchecked(q))
+    }
+
+    /// Checked `T_base_F` (forearm frame), an error without an `[ik]` section.
+    fn forearm(&self, q: &[f64]) -> Result<Matrix4<f64>, KinematicsError> {
+        self.check_joints(q)?;
+        self.forearm_unchecked(q)
+            .ok_or_else(|| KinematicsError::NoIkStructure {
+                robot: self.name().to_string(),
+            })
+    }
+
+    /// Checked `T_F_last` (wrist chain), an error without an `[ik]` section.
+    fn wrist(&self, q: &[f64]) -> Result<Matrix4<f64>, KinematicsError> {
+        self.check_joints(q)?;
+        self.wrist_unchecked(q)
+            .ok_or_else(|| KinematicsError::NoIkStructure {
+                robot: self.name().to_string(),
+            })
+    }
+
+    /// Every frame of the chain in the base frame: `frames[0]` is frame 0 (the base transform,
+    /// identity without one), `frames[i]` the frame after DH row `i`, and, if the robot has a
+    /// tool transform, one more entry for the tool frame. The last entry equals [`Kinematics::fk`].
+    fn frames(&self, q: &[f64]) -> Result<Vec<Matrix4<f64>>, KinematicsError> {
+        self.check_joints(q)?;
+        Ok(crate::interpreter::chain_frames(self.model(), q))
+    }
+}

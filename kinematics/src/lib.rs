@@ -8,6 +8,7 @@
 //!   `[v; ω]` of the last frame's origin in the base frame.
 
 pub mod error;
+pub mod ik;
 pub mod interpreter;
 pub mod robot;
 

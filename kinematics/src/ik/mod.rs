@@ -1,0 +1,10 @@
+//! Inverse kinematics: closed-form pieces, the paper's iterative method, a complete solver
+//! and numeric fallbacks. Every returned [`Solution`] has been re-checked through forward
+//! kinematics; its errors are those measured by that check.
+//!
+//! Poses are `T_base_last` (homogeneous 4×4, metres); joint vectors are in declaration order
+//! (radians / metres).
+
+mod types;
+
+pub use types::*;

@@ -1,0 +1,188 @@
+//! Types shared by every IK driver: the target pose, solutions, methods and errors.
+
+use nalgebra::{Matrix3, Matrix4, Vector3};
+use thiserror::Error;
+
+use crate::robot::Kinematics;
+
+/// Which algorithm produced a solution (the JSON contract spells these `closed-form`,
+/// `iterative`, `complete`, `numeric`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// A closed form (regional arm + wrist, or a whole-robot form such as Eq. 8).
+    ClosedForm,
+    /// The paper's iterative method (Section 3.2), possibly with a Newton tail.
+    Iterative,
+    /// The complete reduced solver (root isolation on the bisector-identity system).
+    Complete,
+    /// Damped least squares / Levenberg–Marquardt on the full system.
+    Numeric,
+}
+
+impl Method {
+    /// The stable name used in JSON and human output.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Method::ClosedForm => "closed-form",
+            Method::Iterative => "iterative",
+            Method::Complete => "complete",
+            Method::Numeric => "numeric",
+        }
+    }
+}
+
+/// One inverse-kinematics solution, verified by forward kinematics.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Solution {
+    /// Joint vector (radians / metres), revolute angles wrapped to `[-π, π)`.
+    pub joints: Vec<f64>,
+    /// `|p_fk − p_target|`, metres.
+    pub position_error: f64,
+    /// Angle of `R_fkᵀ R_target`, radians.
+    pub orientation_error: f64,
+    /// Iterations the method used (0 for a pure closed form).
+    pub iterations: usize,
+    /// The method that produced it.
+    pub method: Method,
+    /// Whether every joint lies inside its hard limits.
+    pub within_limits: bool,
+}
+
+/// Why an IK call failed.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum IkError {
+    /// A pose entry is NaN or infinite.
+    #[error("pose entry ({row}, {col}) is not finite: {value}")]
+    NonFinitePose {
+        /// Row of the 4×4 matrix.
+        row: usize,
+        /// Column of the 4×4 matrix.
+        col: usize,
+        /// The offending value.
+        value: f64,
+    },
+    /// The rotation block is not orthonormal with determinant +1.
+    #[error("pose rotation is not a proper rotation: |RᵀR − I| = {orthogonality_error:.3e}, det R = {det:.6}")]
+    NotARotation {
+        /// Frobenius norm of `RᵀR − I`.
+        orthogonality_error: f64,
+        /// Determinant of the rotation block.
+        det: f64,
+    },
+    /// The last row is not `[0, 0, 0, 1]`.
+    #[error("pose last row must be [0, 0, 0, 1], got {0:?}")]
+    NotHomogeneous([f64; 4]),
+    /// No real solution exists (or none was found by a method that cannot prove absence).
+    #[error("pose unreachable: {reason}")]
+    Unreachable {
+        /// What ruled it out, with numbers.
+        reason: String,
+    },
+    /// The configuration is singular where the method needs it regular.
+    #[error("singular configuration: {0}")]
+    Singular(String),
+    /// An iterative or numeric method did not converge.
+    #[error("did not converge after {iterations} iterations: position error {position_error:.3e} m, orientation error {orientation_error:.3e} rad")]
+    NotConverged {
+        /// Iterations spent.
+        iterations: usize,
+        /// Final position error, metres.
+        position_error: f64,
+        /// Final orientation error, radians.
+        orientation_error: f64,
+    },
+    /// The robot lacks the structure the solver needs (e.g. no `[ik]` section).
+    #[error("{0}")]
+    Unsupported(String),
+    /// Bad joint input (seed of the wrong length, NaN...).
+    #[error(transparent)]
+    Joints(#[from] crate::error::KinematicsError),
+}
+
+/// Tolerance on `|RᵀR − I|` (Frobenius) accepted for a commanded rotation.
+pub const ROTATION_TOLERANCE: f64 = 1e-6;
+
+/// Checks that `pose` is a finite homogeneous transform with a proper rotation.
+pub fn validate_pose(pose: &Matrix4<f64>) -> Result<(), IkError> {
+    for row in 0..4 {
+        for col in 0..4 {
+            let value = pose[(row, col)];
+            if !value.is_finite() {
+                return Err(IkError::NonFinitePose { row, col, value });
+            }
+        }
+    }
+    let last = [pose[(3, 0)], pose[(3, 1)], pose[(3, 2)], pose[(3, 3)]];
+    if last != [0.0, 0.0, 0.0, 1.0] {
+        return Err(IkError::NotHomogeneous(last));
+    }
+    let r = rotation(pose);
+    let orthogonality_error = (r.transpose() * r - Matrix3::identity()).norm();
+    let det = r.determinant();
+    if orthogonality_error > ROTATION_TOLERANCE || (det - 1.0).abs() > ROTATION_TOLERANCE {
+        return Err(IkError::NotARotation {
+            orthogonality_error,
+            det,
+        });
+    }
+    Ok(())
+}
+
+/// The rotation block of a homogeneous transform.
+pub fn rotation(t: &Matrix4<f64>) -> Matrix3<f64> {
+    t.fixed_view::<3, 3>(0, 0).into_owned()
+}
+
+/// The translation of a homogeneous transform.
+pub fn translation(t: &Matrix4<f64>) -> Vector3<f64> {
+    Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)])
+}
+
+/// Rotation angle of `a`ᵀ`b`, radians, accurate for small angles.
+pub fn rotation_angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
+    let m = a.transpose() * b;
+    let sin_half_vec = Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]);
+    let s = 0.5 * sin_half_vec.norm();
+    let c = 0.5 * (m.trace() - 1.0);
+    s.atan2(c)
+}
+
+/// Wraps an angle to `[-π, π)`.
+pub fn wrap_angle(x: f64) -> f64 {
+    let two_pi = std::f64::consts::TAU;
+    let y = (x + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
+    if y >= std::f64::consts::PI { y - two_pi } else { y }
+}
+
+/// Verifies `q` through forward kinematics and builds a [`Solution`]: revolute joints
+/// wrapped, errors measured, limits checked.
+pub fn verify(
+    robot: &dyn Kinematics,
+    target: &Matrix4<f64>,
+    mut q: Vec<f64>,
+    iterations: usize,
+    method: Method,
+) -> Solution {
+    let model = robot.model();
+    for (x, joint) in q.iter_mut().zip(&model.joints) {
+        if joint.kind == crate::model::JointKind::Revolute {
+            *x = wrap_angle(*x);
+        }
+    }
+    let t = robot.fk_unchecked(&q);
+    let position_error = (translation(&t) - translation(target)).norm();
+    let orientation_error = rotation_angle_between(&rotation(&t), &rotation(target));
+    let within_limits = q
+        .iter()
+        .zip(&model.joints)
+        .all(|(x, j)| j.limits.is_none_or(|l| l.contains(*x)));
+    Solution {
+        joints: q,
+        position_error,
+        orientation_error,
+        iterations,
+        method,
+        within_limits,
+    }
+}

@@ -1,0 +1,70 @@
+//! attribute → file → `kinematics_schema::parse_str` → `kinematics_codegen::generate`.
+
+use std::path::{Path, PathBuf};
+
+use kinematics_codegen::{RobotSource, Target};
+use kinematics_schema::{Diagnostic, Diagnostics};
+use proc_macro2::TokenStream;
+use syn::{Data, DeriveInput};
+
+use crate::attr;
+
+/// Expands `#[derive(Robot)]` on `input`.
+pub fn derive(input: &DeriveInput) -> syn::Result<TokenStream> {
+    if !matches!(input.data, Data::Struct(_)) {
+        return Err(syn::Error::new_spanned(
+            &input.ident,
+            "#[derive(Robot)] only supports structs (usually a unit struct: `pub struct Puma560;`)",
+        ));
+    }
+    let attr = attr::parse(input)?;
+    let written = attr.path.value();
+    let span = attr.path.span();
+    let (file, source) = resolve(&written).map_err(|message| syn::Error::new(span, message))?;
+    let text = std::fs::read_to_string(&file).map_err(|e| {
+        let d = Diagnostic::new(&written, 1, 1, format!("cannot read robot file: {e}"));
+        syn::Error::new(span, d.to_string())
+    })?;
+    let model = kinematics_schema::parse_str(&text, &written).map_err(|d| to_error(&d, span))?;
+    let target = Target {
+        ident: input.ident.clone(),
+        generics: input.generics.clone(),
+        source,
+    };
+    Ok(kinematics_codegen::generate(&model, &target))
+}
+
+/// The file to read and how the generated `include_str!` names it.
+fn resolve(written: &str) -> Result<(PathBuf, RobotSource), String> {
+    let path = Path::new(written);
+    if path.is_absolute() {
+        return Ok((
+            path.to_path_buf(),
+            RobotSource::Absolute(written.to_string()),
+        ));
+    }
+    let manifest_dir = std::env::var_os("CARGO_MANIFEST_DIR").ok_or_else(|| {
+        format!(
+            "{written}:1:1: CARGO_MANIFEST_DIR is not set; build with cargo or use an absolute path"
+        )
+    })?;
+    Ok((
+        Path::new(&manifest_dir).join(path),
+        RobotSource::ManifestRelative(written.to_string()),
+    ))
+}
+
+/// One spanned error per diagnostic, combined; each message is `file:line:column: message`.
+fn to_error(diagnostics: &Diagnostics, span: proc_macro2::Span) -> syn::Error {
+    let mut errors = diagnostics
+        .items
+        .iter()
+        .map(|d| syn::Error::new(span, d.to_string()));
+    let mut first = errors
+        .next()
+        .unwrap_or_else(|| syn::Error::new(span, "invalid robot file"));
+    for e in errors {
+        first.combine(e);
+    }
+    first
+}

@@ -14,7 +14,7 @@ pub mod robot;
 
 pub use error::KinematicsError;
 pub use interpreter::DhRobot;
-// pub use kinematics_macros::Robot; (enabled once the derive lands)
+pub use kinematics_macros::Robot;
 pub use kinematics_schema as schema;
 pub use kinematics_schema::model;
 pub use nalgebra;

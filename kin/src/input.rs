@@ -1,0 +1,111 @@
+//! Command-line inputs shared by the subcommands: which robot, and joint vectors.
+
+use std::path::Path;
+
+use anyhow::{Context, Result, anyhow, bail};
+use clap::Args as ClapArgs;
+use kinematics::model::JointKind;
+use kinematics::{DhRobot, Kinematics};
+
+/// The `--robot` / `--interpreted` pair.
+#[derive(ClapArgs, Clone, Debug)]
+pub struct RobotArg {
+    /// Built-in robot name (see `kin robots`) or path to a TOML robot file.
+    #[arg(long, short = 'r')]
+    pub robot: String,
+    /// Use the run-time interpreter even for a built-in robot.
+    #[arg(long)]
+    pub interpreted: bool,
+}
+
+/// A robot to compute with: generated code for a built-in, or the interpreter.
+pub enum RobotHandle {
+    /// A built-in robot's generated implementation.
+    Generated(&'static dyn Kinematics),
+    /// The interpreter over a TOML file (or over a built-in's TOML with `--interpreted`).
+    Interpreted(Box<DhRobot>),
+}
+
+impl RobotHandle {
+    /// The robot as a trait object.
+    pub fn get(&self) -> &dyn Kinematics {
+        match self {
+            RobotHandle::Generated(r) => *r,
+            RobotHandle::Interpreted(r) => r.as_ref(),
+        }
+    }
+
+    /// Whether generated code answers.
+    pub fn is_generated(&self) -> bool {
+        matches!(self, RobotHandle::Generated(_))
+    }
+}
+
+impl RobotArg {
+    /// Resolves the robot: a built-in name, else a path to a TOML file.
+    pub fn resolve(&self) -> Result<RobotHandle> {
+        if let Some(builtin) = robots::find(&self.robot) {
+            return Ok(if self.interpreted {
+                RobotHandle::Interpreted(Box::new(builtin.interpreted()))
+            } else {
+                RobotHandle::Generated(builtin.generated)
+            });
+        }
+        let path = Path::new(&self.robot);
+        if path.extension().is_some_and(|e| e == "toml") || path.exists() {
+            if !path.exists() {
+                bail!("robot file `{}` does not exist", path.display());
+            }
+            let robot = DhRobot::from_path(path).map_err(|e| anyhow!("{e}"))?;
+            return Ok(RobotHandle::Interpreted(Box::new(robot)));
+        }
+        let names: Vec<&str> = robots::names().collect();
+        bail!(
+            "unknown robot `{}`: not a built-in ({}) and not a .toml file",
+            self.robot,
+            names.join(", ")
+        )
+    }
+}
+
+/// Parses a comma-separated list of numbers, naming the offending entry on failure.
+pub fn parse_numbers(text: &str, what: &str) -> Result<Vec<f64>> {
+    text.split(',')
+        .enumerate()
+        .map(|(i, s)| {
+            let s = s.trim();
+            let x: f64 = s
+                .parse()
+                .with_context(|| format!("{what} entry {} (`{s}`) is not a number", i + 1))?;
+            if !x.is_finite() {
+                bail!("{what} entry {} is not finite: `{s}`", i + 1);
+            }
+            Ok(x)
+        })
+        .collect()
+}
+
+/// Parses a joint vector for `robot`: checks its length, converts revolute joints from
+/// degrees when `deg` is set (prismatic joints are always metres).
+pub fn parse_joints(text: &str, robot: &dyn Kinematics, deg: bool) -> Result<Vec<f64>> {
+    let mut q = parse_numbers(text, "joint")?;
+    let model = robot.model();
+    if q.len() != model.joints.len() {
+        let names: Vec<&str> = model.joints.iter().map(|j| j.name.as_str()).collect();
+        bail!(
+            "robot `{}` has {} joints ({}), got {} joint values",
+            model.name,
+            model.joints.len(),
+            names.join(", "),
+            q.len()
+        );
+    }
+    if deg {
+        for (x, joint) in q.iter_mut().zip(&model.joints) {
+            if joint.kind == JointKind::Revolute {
+                *x = x.to_radians();
+            }
+        }
+    }
+    Ok(q)
+}

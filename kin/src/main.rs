@@ -1,0 +1,49 @@
+//! `kin`: forward and inverse kinematics, Jacobians, singularity scans and the paper
+//! reproduction for robots described by TOML DH tables.
+//!
+//! Every subcommand takes `--robot <NAME|PATH.toml>`: a built-in NAME runs the generated code,
+//! a PATH (or `--interpreted`) runs the run-time interpreter. Joint values are radians and
+//! metres unless `--deg` says revolute joints are in degrees. `--json` output is a stable
+//! contract: fields are only ever added.
+
+mod cmd;
+mod input;
+mod output;
+
+use std::process::ExitCode;
+
+use clap::{Parser, Subcommand};
+
+/// Kinematics of robot manipulators with offset wrists (Williams 1999).
+#[derive(Parser)]
+#[command(name = "kin", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// List the built-in robots (name, DOF, description).
+    Robots(cmd::robots::Args),
+    /// Forward kinematics: pose of the last frame in the base frame.
+    Fk(cmd::fk::Args),
+    /// Geometric Jacobian (rows vx vy vz wx wy wz, base frame) and its determinant.
+    Jacobian(cmd::jacobian::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Robots(args) => cmd::robots::run(&args),
+        Command::Fk(args) => cmd::fk::run(&args),
+        Command::Jacobian(args) => cmd::jacobian::run(&args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

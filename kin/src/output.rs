@@ -1,0 +1,43 @@
+//! Human-readable and JSON output helpers.
+
+use kinematics::nalgebra::{DMatrix, Matrix4};
+use serde_json::Value;
+
+/// A 4×4 pose as JSON rows.
+pub fn pose_json(t: &Matrix4<f64>) -> Value {
+    Value::from(
+        (0..4)
+            .map(|r| (0..4).map(|c| t[(r, c)]).collect::<Vec<f64>>())
+            .collect::<Vec<_>>(),
+    )
+}
+
+/// Any matrix as JSON rows.
+pub fn matrix_json(m: &DMatrix<f64>) -> Value {
+    Value::from(
+        (0..m.nrows())
+            .map(|r| (0..m.ncols()).map(|c| m[(r, c)]).collect::<Vec<f64>>())
+            .collect::<Vec<_>>(),
+    )
+}
+
+/// A finite number, or JSON null.
+pub fn number_or_null(x: Option<f64>) -> Value {
+    match x {
+        Some(v) if v.is_finite() => Value::from(v),
+        _ => Value::Null,
+    }
+}
+
+/// Prints a matrix with aligned columns, one row per line, each line prefixed by `indent`.
+pub fn print_matrix(m: &DMatrix<f64>, indent: &str) {
+    for r in 0..m.nrows() {
+        let row: Vec<String> = (0..m.ncols()).map(|c| format!("{:>12.6}", m[(r, c)])).collect();
+        println!("{indent}{}", row.join(" "));
+    }
+}
+
+/// Prints JSON on one line.
+pub fn print_json(v: &Value) {
+    println!("{v}");
+}

@@ -219,6 +219,11 @@ impl Dag {
         if self.is_zero(b) {
             return a;
         }
+        if a == b {
+            // x + x == 2 x exactly.
+            let two = self.constant(2.0);
+            return self.mul(two, a);
+        }
         match (self.node(a), self.node(b)) {
             (Node::Const(x), Node::Const(y)) => {
                 return self.constant(f64::from_bits(x) + f64::from_bits(y));
@@ -312,6 +317,55 @@ impl Dag {
         acc
     }
 
+    /// `a - b` with common summands cancelled: both sides are flattened through `+ - neg`,
+    /// terms of `b` that also occur in `a` (same sign) are removed, and the rest is summed in
+    /// order. `p_H - p_i` in the Jacobian becomes the sum of the steps from frame `i` to `H`,
+    /// which is cheaper and more accurate than the difference of two long sums.
+    pub fn difference(&mut self, a: NodeId, b: NodeId) -> NodeId {
+        let mut terms = Vec::new();
+        self.flatten_sum(a, true, &mut terms);
+        let mut rest = Vec::new();
+        self.flatten_sum(b, false, &mut rest);
+        let mut cancelled = false;
+        for (id, positive) in rest {
+            match terms.iter().position(|&(t, p)| t == id && p != positive) {
+                Some(k) => {
+                    terms.remove(k);
+                    cancelled = true;
+                }
+                None => terms.push((id, positive)),
+            }
+        }
+        if !cancelled {
+            return self.sub(a, b);
+        }
+        let mut acc = self.zero();
+        for (id, positive) in terms {
+            acc = if positive {
+                self.add(acc, id)
+            } else {
+                self.sub(acc, id)
+            };
+        }
+        acc
+    }
+
+    fn flatten_sum(&self, id: NodeId, positive: bool, out: &mut Vec<(NodeId, bool)>) {
+        match self.node(id) {
+            Node::Add(x, y) => {
+                self.flatten_sum(x, positive, out);
+                self.flatten_sum(y, positive, out);
+            }
+            Node::Sub(x, y) => {
+                self.flatten_sum(x, positive, out);
+                self.flatten_sum(y, !positive, out);
+            }
+            Node::Neg(x) => self.flatten_sum(x, !positive, out),
+            Node::Const(0) => {}
+            _ => out.push((id, positive)),
+        }
+    }
+
     /// Constants first, then by id: a canonical order for commutative operands.
     fn commutative_order(&self, a: NodeId, b: NodeId) -> (NodeId, NodeId) {
         let key = |id: NodeId| (self.as_const(id).is_none(), id);
@@ -384,6 +438,8 @@ mod tests {
         assert_eq!(d.neg(nx), x);
         assert_eq!(d.sub(x, x), zero);
         assert_eq!(d.add(x, nx), zero);
+        let two = d.constant(2.0);
+        assert_eq!(d.add(x, x), d.mul(two, x));
         let neg_zero = d.constant(-0.0);
         assert_eq!(neg_zero, zero);
     }
@@ -401,6 +457,25 @@ mod tests {
         let before = d.len();
         let _ = d.mul(y, x);
         assert_eq!(d.len(), before);
+    }
+
+    #[test]
+    fn difference_cancels_common_summands() {
+        let mut d = Dag::new();
+        let (x, y, z, w) = (d.var(0), d.var(1), d.var(2), d.var(3));
+        let xy = d.add(x, y);
+        let base = d.sub(xy, z); // x + y - z
+        let step = d.mul(w, y);
+        let long = d.add(base, step); // x + y - z + w y
+        let diff = d.difference(long, base);
+        assert_eq!(diff, step);
+        let nz = d.neg(z);
+        let partial = d.difference(long, nz); // long + z: the -z of `long` cancels
+        let values = d.eval_all(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(values[partial.index()], 1.0 + 2.0 - 3.0 + 8.0 + 3.0);
+        let cancel_x = d.difference(long, x);
+        let values = d.eval_all(&[1.0, 2.0, 3.0, 4.0]);
+        assert_eq!(values[cancel_x.index()], 2.0 - 3.0 + 8.0);
     }
 
     #[test]

@@ -6,7 +6,9 @@
 //! * rotation (`theta`, `alpha` columns): `k · (u × (p_H − o); u)`,
 //! * translation (`a`, `d` columns): `k · (u; 0)`,
 //!
-//! where `p_H` is the origin of the last frame (tool included). In modified DH this is
+//! where `p_H` is the origin of the last frame (tool included); `p_H − o` is built with
+//! [`Dag::difference`](crate::expr::Dag::difference), so it is the sum of the steps from `o`
+//! to `H` rather than a difference of two long sums. In modified DH this is
 //! `Z_i` for `theta_i`/`d_i` and `X_{i-1}` for `alpha_{i-1}`/`a_{i-1}`; in standard DH `Z_{i-1}`
 //! for `theta_i`/`d_i` and the x axis of frame `i` for `a_i`/`alpha_i`. A joint driving several
 //! motions (Table A.1's repeated θ5, θ6) gets the sum of their columns (the paper's 6×8 → 6×6).
@@ -40,7 +42,7 @@ pub fn jacobian(
     for m in motions {
         let axis = m.frame.axis(m.motion.axis());
         let unit = if m.motion.is_rotation() {
-            let arm = [0, 1, 2].map(|i| dag.sub(p_h[i], m.frame.p[i]));
+            let arm = [0, 1, 2].map(|i| dag.difference(p_h[i], m.frame.p[i]));
             let v = cross(dag, axis, arm);
             [v[0], v[1], v[2], axis[0], axis[1], axis[2]]
         } else {

@@ -1,0 +1,4 @@
+#[derive(kinematics::Robot)]
+pub struct Robot;
+
+fn main() {}

@@ -141,3 +141,20 @@ fn cartesian_duj_det_is_eq_15() {
         }
     }
 }
+
+#[test]
+fn determinant_near_a_coupled_singularity() {
+    // ERRATA: an articulated-duj configuration with |det| ~ 3e-16. The expanded polynomial
+    // must agree with LU to rounding there (both are O(1e-16) in absolute terms).
+    let (_, model) = workspace_robots()
+        .into_iter()
+        .find(|(n, _)| n == "articulated-duj")
+        .expect("articulated-duj.toml");
+    let c = compile(&model);
+    let q = [0.0, 0.068027, -0.018583, 1.008142, 0.666786, 0.638558];
+    let v = c.dag.eval_all(&q);
+    let j: Vec<f64> = c.jacobian.iter().map(|id| v[id.index()]).collect();
+    let (got, lu) = (v[c.det.expect("6 joints").index()], lu_det(6, &j));
+    assert!(got.abs() < 1e-6 && lu.abs() < 1e-6, "{got} {lu}");
+    assert!((got - lu).abs() < 1e-14, "{got} vs {lu}");
+}

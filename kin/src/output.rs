@@ -32,7 +32,8 @@ pub fn number_or_null(x: Option<f64>) -> Value {
 /// Prints a matrix with aligned columns, one row per line, each line prefixed by `indent`.
 pub fn print_matrix(m: &DMatrix<f64>, indent: &str) {
     for r in 0..m.nrows() {
-        let row: Vec<String> = (0..m.ncols()).map(|c| format!("{:>12.6}", m[(r, c)])).collect();
+        // `+ 0.0` prints -0.0 as 0.0.
+        let row: Vec<String> = (0..m.ncols()).map(|c| format!("{:>12.6}", m[(r, c)] + 0.0)).collect();
         println!("{indent}{}", row.join(" "));
     }
 }

@@ -69,19 +69,26 @@ fn trans(x: f64, y: f64, z: f64) -> Matrix4<f64> {
     )
 }
 
-/// The transform of one DH row for joint vector `q`.
+/// The transform of one DH row for joint vector `q`, written out in closed form:
+/// modified `RotX(α) TransX(a) RotZ(θ) TransZ(d)` or standard `RotZ(θ) TransZ(d) TransX(a) RotX(α)`.
 pub fn row_transform(convention: Convention, row: &DhRow, q: &[f64]) -> Matrix4<f64> {
-    let alpha = row.alpha.eval(q);
+    let (sa, ca) = row.alpha.eval(q).sin_cos();
+    let (st, ct) = row.theta.eval(q).sin_cos();
     let a = row.a.eval(q);
-    let theta = row.theta.eval(q);
     let d = row.d.eval(q);
     match convention {
-        Convention::Modified => {
-            rot_x(alpha) * trans(a, 0.0, 0.0) * rot_z(theta) * trans(0.0, 0.0, d)
-        }
-        Convention::Standard => {
-            rot_z(theta) * trans(0.0, 0.0, d) * trans(a, 0.0, 0.0) * rot_x(alpha)
-        }
+        Convention::Modified => Matrix4::new(
+            ct, -st, 0.0, a, //
+            st * ca, ct * ca, -sa, -sa * d, //
+            st * sa, ct * sa, ca, ca * d, //
+            0.0, 0.0, 0.0, 1.0,
+        ),
+        Convention::Standard => Matrix4::new(
+            ct, -st * ca, st * sa, a * ct, //
+            st, ct * ca, -ct * sa, a * st, //
+            0.0, sa, ca, d, //
+            0.0, 0.0, 0.0, 1.0,
+        ),
     }
 }
 

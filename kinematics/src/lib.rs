@@ -11,6 +11,7 @@ pub mod error;
 pub mod ik;
 pub mod interpreter;
 pub mod robot;
+pub mod singularity;
 
 pub use error::KinematicsError;
 pub use interpreter::DhRobot;

@@ -1,0 +1,1190 @@
+//! Parallel, streamed, cancellable, shardable scans of a singularity [`Measure`] over a
+//! joint-space [`Grid`].
+//!
+//! # What a scan computes
+//! For every grid point (in the scanned slice) the measure `m` (signed `det J`, or a
+//! non-negative scale-aware measure), and:
+//! - the minimum and maximum of `|m|`, each with its grid index and joint vector;
+//! - the count of points with `|m| < threshold` and the `max_listed` of them with the smallest
+//!   `(|m|, index)`;
+//! - sign changes of `det J` between grid neighbours along each varied axis — a singular
+//!   surface crossed between two grid points even when no grid point is near zero. A pair is
+//!   `(i, i + stride_a)`, counted once (for the lower index `i`); the `max_brackets` pairs with
+//!   the smallest `(min(|det_i|, |det_j|), i, axis)` are listed. Zero or non-finite values
+//!   never count as a sign change;
+//! - a histogram of `log10 |m|` (exact zeros, underflow and overflow counted separately);
+//! - the number of non-finite values (excluded from everything else).
+//!
+//! # Exact merging
+//! Every field is either an integer sum or a selection under a total order on
+//! `(value, index)`, so [`ScanResult::merge`] of the shards of a grid gives **exactly** the
+//! result of one run (same minimum, counts, lists and histogram), whatever the chunking,
+//! thread count or merge order. Results serialise to JSON ([`ScanResult::to_json`]) without
+//! loss (serde_json's `float_roundtrip`).
+//!
+//! # Execution
+//! The slice (the whole grid, or one [`Shard`]) is cut into contiguous chunks evaluated in
+//! parallel with rayon (the current pool: wrap the call in `ThreadPool::install` to choose
+//! the thread count). A chunk evaluates its points with one reusable joint buffer via a
+//! [`Cursor`](super::grid::Cursor), calling [`Kinematics::det_unchecked`] directly for `det`,
+//! and also the "halo" of points up to the largest neighbour stride past its end so that sign
+//! changes across the chunk boundary are seen; neighbours beyond `max_halo` are evaluated one
+//! by one. Memory per worker is bounded by the chunk length plus the halo (at most about
+//! 1.1 M values), whatever the grid size.
+
+use std::cmp::Ordering;
+use std::collections::BinaryHeap;
+use std::sync::atomic::{AtomicBool, Ordering as AtomicOrdering};
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+use super::grid::{Grid, GridError, Shard};
+use super::measure::{Evaluator, Measure, MeasureError};
+use crate::robot::Kinematics;
+
+/// Bins of the `log10 |m|` histogram: `bins` equal bins over `[log10_min, log10_max)`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct HistogramSpec {
+    /// Lower edge of the first bin (log10 of the measure's unit).
+    pub log10_min: f64,
+    /// Upper edge of the last bin.
+    pub log10_max: f64,
+    /// Number of bins (≥ 1).
+    pub bins: u32,
+}
+
+impl Default for HistogramSpec {
+    /// `[-16, 4)` in 40 bins of half a decade.
+    fn default() -> Self {
+        HistogramSpec {
+            log10_min: -16.0,
+            log10_max: 4.0,
+            bins: 40,
+        }
+    }
+}
+
+impl HistogramSpec {
+    fn validate(&self) -> Result<(), ScanError> {
+        if !(self.log10_min.is_finite() && self.log10_max.is_finite())
+            || self.log10_min >= self.log10_max
+            || self.bins == 0
+        {
+            return Err(ScanError::BadHistogram(*self));
+        }
+        Ok(())
+    }
+
+    /// Lower edge (log10) of bin `b`.
+    pub fn edge(&self, b: u32) -> f64 {
+        self.log10_min + (self.log10_max - self.log10_min) * b as f64 / self.bins as f64
+    }
+}
+
+/// Options of a scan. `Default`: `det`, threshold 1e-6, 1000 listed points and brackets, sign
+/// changes on, the default histogram, the whole grid, automatic chunking.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScanOptions {
+    /// What to evaluate at each point.
+    pub measure: Measure,
+    /// Points with `|m| < threshold` are counted and the smallest listed (measure's unit;
+    /// finite, ≥ 0). The paper uses 1e-6 for `det` in metres.
+    pub threshold: f64,
+    /// How many below-threshold points to keep (the smallest by `(|m|, index)`).
+    pub max_listed: usize,
+    /// Whether to detect sign changes of `det J` between neighbours (needs 6 joints; costs one
+    /// extra `det_unchecked` per point when the measure is not `det`).
+    pub sign_changes: bool,
+    /// How many sign-change brackets to keep.
+    pub max_brackets: usize,
+    /// Histogram bins of `log10 |m|`.
+    pub histogram: HistogramSpec,
+    /// Scan only this shard of the grid (`None`: the whole grid).
+    pub shard: Option<Shard>,
+    /// Points per chunk (`None`: chosen from the grid's strides and the thread count).
+    pub chunk_len: Option<u64>,
+    /// Largest neighbour stride kept in a chunk's halo; neighbours further away are evaluated
+    /// individually (bounded memory for grids with huge strides). Must be ≥ 1.
+    pub max_halo: u64,
+}
+
+impl Default for ScanOptions {
+    fn default() -> Self {
+        ScanOptions {
+            measure: Measure::Det,
+            threshold: 1e-6,
+            max_listed: 1000,
+            sign_changes: true,
+            max_brackets: 1000,
+            histogram: HistogramSpec::default(),
+            shard: None,
+            chunk_len: None,
+            max_halo: 1 << 16,
+        }
+    }
+}
+
+/// Everything that defines a scan's meaning; two results merge only if their setups are equal.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScanSetup {
+    /// Robot name.
+    pub robot: String,
+    /// The grid.
+    pub grid: Grid,
+    /// The measure.
+    pub measure: Measure,
+    /// Listing threshold on `|m|`.
+    pub threshold: f64,
+    /// Bound of the below-threshold list.
+    pub max_listed: usize,
+    /// Whether sign changes were detected.
+    pub sign_changes: bool,
+    /// Bound of the bracket list.
+    pub max_brackets: usize,
+    /// Histogram bins.
+    pub histogram: HistogramSpec,
+}
+
+/// One grid point with a value: its index, joint vector (SI: rad, m) and the signed measure
+/// (`det J` for sign-change brackets).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GridPoint {
+    /// Grid index.
+    pub index: u64,
+    /// Joint vector, radians / metres.
+    pub q: Vec<f64>,
+    /// The value (signed for `det`).
+    pub value: f64,
+}
+
+/// Two grid neighbours along `axis` whose determinants have opposite signs: a singular surface
+/// lies between them.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct SignChange {
+    /// Axis index into [`Grid::axes`].
+    pub axis: usize,
+    /// Name of the joint of that axis.
+    pub joint: String,
+    /// The lower-index point, with `det J` as its value.
+    pub lower: GridPoint,
+    /// The point one step up along `axis`, with `det J` as its value.
+    pub upper: GridPoint,
+}
+
+/// Histogram of `log10 |m|` over the finite values.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Histogram {
+    /// The bins.
+    pub spec: HistogramSpec,
+    /// Count of exact zeros.
+    pub zero: u64,
+    /// Count of non-zero values below `10^log10_min`.
+    pub underflow: u64,
+    /// Count per bin.
+    pub counts: Vec<u64>,
+    /// Count of values at or above `10^log10_max`.
+    pub overflow: u64,
+}
+
+/// The result of a scan of a grid or of part of it (see the module docs).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScanResult {
+    /// What was scanned and how.
+    pub setup: ScanSetup,
+    /// Grid index ranges `[start, end)` evaluated, sorted, disjoint and coalesced.
+    pub coverage: Vec<[u64; 2]>,
+    /// Number of points evaluated (the total length of `coverage`).
+    pub points: u64,
+    /// Points whose measure was NaN or infinite.
+    pub non_finite: u64,
+    /// Smallest `|m|` (ties: lowest index).
+    pub min: Option<GridPoint>,
+    /// Largest `|m|` (ties: lowest index).
+    pub max: Option<GridPoint>,
+    /// Number of points with `|m| < threshold`.
+    pub below_threshold: u64,
+    /// The smallest of them by `(|m|, index)`, ascending, at most `max_listed`.
+    pub below: Vec<GridPoint>,
+    /// Number of neighbour pairs whose `det J` changes sign.
+    pub sign_changes: u64,
+    /// The same, per axis.
+    pub sign_changes_per_axis: Vec<u64>,
+    /// The pairs with the smallest `(min(|det|), lower index, axis)`, at most `max_brackets`.
+    pub brackets: Vec<SignChange>,
+    /// `log10 |m|` histogram.
+    pub histogram: Histogram,
+}
+
+/// Why a scan or a merge failed.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[non_exhaustive]
+pub enum ScanError {
+    /// A bad grid or shard.
+    #[error(transparent)]
+    Grid(#[from] GridError),
+    /// A bad measure for this robot.
+    #[error(transparent)]
+    Measure(#[from] MeasureError),
+    /// The grid was built for a different robot (name or joints differ).
+    #[error("the grid was built for robot `{grid}`, not for `{robot}`")]
+    GridMismatch {
+        /// Robot of the grid.
+        grid: String,
+        /// Robot scanned.
+        robot: String,
+    },
+    /// The threshold is NaN, infinite or negative.
+    #[error("threshold must be a finite number >= 0, got {0}")]
+    BadThreshold(f64),
+    /// The histogram bins are malformed.
+    #[error("bad histogram {0:?}: need finite log10_min < log10_max and bins >= 1")]
+    BadHistogram(HistogramSpec),
+    /// A tuning option is out of range.
+    #[error("bad scan option {name} = {value}")]
+    BadOption {
+        /// Option name.
+        name: &'static str,
+        /// Its value.
+        value: u64,
+    },
+    /// Sign changes need `det J`, hence 6 joints.
+    #[error("robot `{robot}` has {dof} joints; sign changes of det need a 6x6 Jacobian (turn them off)")]
+    SignChangesNeedSquare {
+        /// Robot name.
+        robot: String,
+        /// Degrees of freedom.
+        dof: usize,
+    },
+    /// The cancel flag was raised; `partial` holds what was finished (its `coverage` says which).
+    #[error("scan cancelled after {} of the requested points", partial.points)]
+    Cancelled {
+        /// The completed chunks, a valid mergeable result.
+        partial: Box<ScanResult>,
+    },
+    /// Two results with different setups cannot be merged.
+    #[error("cannot merge scans with different {0}")]
+    MergeMismatch(String),
+    /// Two results cover overlapping index ranges (the same shard twice?).
+    #[error("cannot merge scans covering overlapping grid ranges {a:?} and {b:?}")]
+    Overlap {
+        /// A range of one result.
+        a: [u64; 2],
+        /// An overlapping range of the other.
+        b: [u64; 2],
+    },
+    /// Nothing to merge.
+    #[error("no scan results to merge")]
+    NothingToMerge,
+    /// A result file could not be read.
+    #[error("bad scan result JSON: {0}")]
+    Json(String),
+}
+
+/// `f64` ordered by `total_cmp` with a `u64` tiebreak, then an extra discriminator.
+#[derive(Clone, Copy, Debug)]
+struct Key {
+    value: f64,
+    index: u64,
+    extra: u64,
+}
+
+impl PartialEq for Key {
+    fn eq(&self, other: &Self) -> bool {
+        self.cmp(other) == Ordering::Equal
+    }
+}
+impl Eq for Key {}
+impl PartialOrd for Key {
+    fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
+        Some(self.cmp(other))
+    }
+}
+impl Ord for Key {
+    fn cmp(&self, other: &Self) -> Ordering {
+        self.value
+            .total_cmp(&other.value)
+            .then(self.index.cmp(&other.index))
+            .then(self.extra.cmp(&other.extra))
+    }
+}
+
+fn point_key(p: &GridPoint) -> Key {
+    Key {
+        value: p.value.abs(),
+        index: p.index,
+        extra: 0,
+    }
+}
+
+fn bracket_key(b: &SignChange) -> Key {
+    Key {
+        value: b.lower.value.abs().min(b.upper.value.abs()),
+        index: b.lower.index,
+        extra: b.axis as u64,
+    }
+}
+
+/// A bounded max-heap keeping the `cap` smallest items by key.
+#[derive(Clone, Debug)]
+struct Smallest<T> {
+    cap: usize,
+    heap: BinaryHeap<Entry<T>>,
+}
+
+#[derive(Clone, Debug)]
+struct Entry<T> {
+    key: Key,
+    item: T,
+}
+impl<T> PartialEq for Entry<T> {
+    fn eq(&self, o: &Self) -> bool {
+        self.key == o.key
+    }
+}
+impl<T> Eq for Entry<T> {}
+impl<T> PartialOrd for Entry<T> {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+impl<T> Ord for Entry<T> {
+    fn cmp(&self, o: &Self) -> Ordering {
+        self.key.cmp(&o.key)
+    }
+}
+
+impl<T> Smallest<T> {
+    fn new(cap: usize) -> Self {
+        Smallest {
+            cap,
+            heap: BinaryHeap::new(),
+        }
+    }
+
+    #[inline]
+    fn offer(&mut self, key: Key, item: impl FnOnce() -> T) {
+        if self.heap.len() < self.cap {
+            self.heap.push(Entry { key, item: item() });
+        } else if self.heap.peek().is_some_and(|top| key < top.key) {
+            self.heap.pop();
+            self.heap.push(Entry { key, item: item() });
+        }
+    }
+
+    fn absorb(&mut self, other: Smallest<T>) {
+        for e in other.heap {
+            self.offer(e.key, || e.item);
+        }
+    }
+
+    fn into_sorted(self) -> Vec<T> {
+        self.heap.into_sorted_vec().into_iter().map(|e| e.item).collect()
+    }
+}
+
+/// Raw values of a listed point or bracket during a scan (joint vectors filled in at the end).
+#[derive(Clone, Copy, Debug)]
+struct RawBracket {
+    index: u64,
+    axis: usize,
+    lower: f64,
+    upper: f64,
+}
+
+/// Per-worker accumulator.
+#[derive(Clone, Debug)]
+struct Acc {
+    coverage: Vec<[u64; 2]>,
+    points: u64,
+    non_finite: u64,
+    min: Option<(Key, f64)>,
+    max: Option<(Key, f64)>,
+    below_count: u64,
+    below: Smallest<(u64, f64)>,
+    sign_total: u64,
+    per_axis: Vec<u64>,
+    brackets: Smallest<RawBracket>,
+    hist_zero: u64,
+    hist_under: u64,
+    hist: Vec<u64>,
+    hist_over: u64,
+}
+
+struct HistBins {
+    lo: f64,
+    hi: f64,
+    inv_width: f64,
+    last: usize,
+}
+
+impl HistBins {
+    fn new(s: &HistogramSpec) -> Self {
+        HistBins {
+            lo: s.log10_min,
+            hi: s.log10_max,
+            inv_width: s.bins as f64 / (s.log10_max - s.log10_min),
+            last: s.bins as usize - 1,
+        }
+    }
+}
+
+impl Acc {
+    fn new(opts: &ScanOptions, axes: usize) -> Self {
+        Acc {
+            coverage: Vec::new(),
+            points: 0,
+            non_finite: 0,
+            min: None,
+            max: None,
+            below_count: 0,
+            below: Smallest::new(opts.max_listed),
+            sign_total: 0,
+            per_axis: vec![0; axes],
+            brackets: Smallest::new(opts.max_brackets),
+            hist_zero: 0,
+            hist_under: 0,
+            hist: vec![0; opts.histogram.bins as usize],
+            hist_over: 0,
+        }
+    }
+
+    #[inline]
+    fn add_point(&mut self, index: u64, v: f64, threshold: f64, bins: &HistBins) {
+        if !v.is_finite() {
+            self.non_finite += 1;
+            return;
+        }
+        let abs = v.abs();
+        let key = Key {
+            value: abs,
+            index,
+            extra: 0,
+        };
+        if self.min.is_none_or(|(k, _)| key < k) {
+            self.min = Some((key, v));
+        }
+        // Largest |m|, ties to the lowest index.
+        if self
+            .max
+            .is_none_or(|(k, _)| abs > k.value || (abs == k.value && index < k.index))
+        {
+            self.max = Some((key, v));
+        }
+        if abs < threshold {
+            self.below_count += 1;
+            self.below.offer(key, || (index, v));
+        }
+        if abs == 0.0 {
+            self.hist_zero += 1;
+        } else {
+            let l = abs.log10();
+            if l < bins.lo {
+                self.hist_under += 1;
+            } else if l >= bins.hi {
+                self.hist_over += 1;
+            } else {
+                let b = (((l - bins.lo) * bins.inv_width) as usize).min(bins.last);
+                self.hist[b] += 1;
+            }
+        }
+    }
+
+    #[inline]
+    fn add_pair(&mut self, index: u64, axis: usize, a: f64, b: f64) {
+        if (a > 0.0 && b < 0.0) || (a < 0.0 && b > 0.0) {
+            self.sign_total += 1;
+            self.per_axis[axis] += 1;
+            let key = Key {
+                value: a.abs().min(b.abs()),
+                index,
+                extra: axis as u64,
+            };
+            self.brackets.offer(key, || RawBracket {
+                index,
+                axis,
+                lower: a,
+                upper: b,
+            });
+        }
+    }
+
+    fn merge(mut self, other: Acc) -> Acc {
+        self.coverage.extend(other.coverage);
+        self.points += other.points;
+        self.non_finite += other.non_finite;
+        if let Some((k, v)) = other.min
+            && self.min.is_none_or(|(m, _)| k < m)
+        {
+            self.min = Some((k, v));
+        }
+        if let Some((k, v)) = other.max
+            && self.max.is_none_or(|(m, _)| {
+                k.value > m.value || (k.value == m.value && k.index < m.index)
+            })
+        {
+            self.max = Some((k, v));
+        }
+        self.below_count += other.below_count;
+        self.below.absorb(other.below);
+        self.sign_total += other.sign_total;
+        for (a, b) in self.per_axis.iter_mut().zip(other.per_axis) {
+            *a += b;
+        }
+        self.brackets.absorb(other.brackets);
+        self.hist_zero += other.hist_zero;
+        self.hist_under += other.hist_under;
+        for (a, b) in self.hist.iter_mut().zip(other.hist) {
+            *a += b;
+        }
+        self.hist_over += other.hist_over;
+        self
+    }
+
+    fn finish(self, setup: ScanSetup) -> ScanResult {
+        let grid = &setup.grid;
+        let at = |index: u64, value: f64| GridPoint {
+            index,
+            q: grid.point(index).expect("index inside the grid"),
+            value,
+        };
+        let below = self
+            .below
+            .into_sorted()
+            .into_iter()
+            .map(|(i, v)| at(i, v))
+            .collect();
+        let brackets = self
+            .brackets
+            .into_sorted()
+            .into_iter()
+            .map(|b| SignChange {
+                axis: b.axis,
+                joint: grid.axes()[b.axis].name.clone(),
+                lower: at(b.index, b.lower),
+                upper: at(b.index + grid.strides()[b.axis], b.upper),
+            })
+            .collect();
+        ScanResult {
+            coverage: coalesce(self.coverage),
+            points: self.points,
+            non_finite: self.non_finite,
+            min: self.min.map(|(k, v)| at(k.index, v)),
+            max: self.max.map(|(k, v)| at(k.index, v)),
+            below_threshold: self.below_count,
+            below,
+            sign_changes: self.sign_total,
+            sign_changes_per_axis: self.per_axis,
+            brackets,
+            histogram: Histogram {
+                spec: setup.histogram,
+                zero: self.hist_zero,
+                underflow: self.hist_under,
+                counts: self.hist,
+                overflow: self.hist_over,
+            },
+            setup,
+        }
+    }
+}
+
+/// Sorts and coalesces adjacent ranges (callers guarantee they are disjoint).
+fn coalesce(mut ranges: Vec<[u64; 2]>) -> Vec<[u64; 2]> {
+    ranges.retain(|r| r[0] < r[1]);
+    ranges.sort_unstable();
+    let mut out: Vec<[u64; 2]> = Vec::with_capacity(ranges.len());
+    for r in ranges {
+        match out.last_mut() {
+            Some(last) if last[1] == r[0] => last[1] = r[1],
+            _ => out.push(r),
+        }
+    }
+    out
+}
+
+/// Chunk length: long enough that the halo (≤ `halo` extra points) costs ≤ 1/16, short enough
+/// for ≥ 8 chunks per thread on mid-sized slices and ≤ 1 Mi points.
+fn auto_chunk(halo: u64, slice: u64) -> u64 {
+    let threads = rayon::current_num_threads().max(1) as u64;
+    let mut c = (16 * halo).max(4096);
+    let balanced = slice.div_ceil(8 * threads).max(256);
+    if balanced < c {
+        c = balanced.max(4 * halo);
+    }
+    c.clamp(1, 1 << 20)
+}
+
+/// One worker's reusable buffers and accumulator.
+struct Worker<'a, K: Kinematics + ?Sized> {
+    robot: &'a K,
+    grid: &'a Grid,
+    eval: Evaluator,
+    separate_det: bool,
+    vals: Vec<f64>,
+    dets: Vec<f64>,
+    q: Vec<f64>,
+    digits: Vec<u64>,
+    acc: Acc,
+}
+
+impl<K: Kinematics + ?Sized> Worker<'_, K> {
+    #[allow(clippy::too_many_arguments)]
+    fn chunk(
+        &mut self,
+        lo: u64,
+        hi: u64,
+        halo: u64,
+        pairs: bool,
+        threshold: f64,
+        bins: &HistBins,
+        cancel: &AtomicBool,
+    ) -> bool {
+        let grid = self.grid;
+        let ext = if pairs {
+            (hi + halo).min(grid.len())
+        } else {
+            hi
+        };
+        self.vals.clear();
+        self.dets.clear();
+        let mut cursor = grid.cursor(lo);
+        for n in 0..ext - lo {
+            if n % 4096 == 0 && cancel.load(AtomicOrdering::Relaxed) {
+                return false;
+            }
+            let q = cursor.q();
+            self.vals.push(self.eval.eval(self.robot, q));
+            if self.separate_det {
+                self.dets.push(self.robot.det_unchecked(q));
+            }
+            cursor.advance();
+        }
+        let axes = grid.axes();
+        let strides = grid.strides();
+        self.digits.clear();
+        self.digits.extend((0..axes.len()).map(|a| grid.digit(lo, a)));
+        for i in lo..hi {
+            let k = (i - lo) as usize;
+            self.acc.add_point(i, self.vals[k], threshold, bins);
+            if pairs {
+                let signs = if self.separate_det {
+                    &self.dets
+                } else {
+                    &self.vals
+                };
+                let a_val = signs[k];
+                for (a, axis) in axes.iter().enumerate() {
+                    if self.digits[a] + 1 < axis.count {
+                        let j = i + strides[a];
+                        let b_val = if j < ext {
+                            signs[(j - lo) as usize]
+                        } else {
+                            grid.point_into(j, &mut self.q);
+                            self.robot.det_unchecked(&self.q)
+                        };
+                        self.acc.add_pair(i, a, a_val, b_val);
+                    }
+                }
+            }
+            for a in (0..axes.len()).rev() {
+                self.digits[a] += 1;
+                if self.digits[a] < axes[a].count {
+                    break;
+                }
+                self.digits[a] = 0;
+            }
+        }
+        self.acc.coverage.push([lo, hi]);
+        self.acc.points += hi - lo;
+        true
+    }
+}
+
+/// Scans `grid` (or `opts.shard` of it) on `robot`.
+///
+/// `progress` is called from worker threads with the number of grid points completed since
+/// the previous call (one call per chunk; connect it to `ProgressBar::inc`). Raising `cancel`
+/// stops the scan at the next check (every 4096 points per worker) and returns
+/// [`ScanError::Cancelled`] with the finished chunks as a valid partial result.
+///
+/// Works with any [`Kinematics`] (generated or interpreted; `K = dyn Kinematics` too).
+pub fn scan<K: Kinematics + ?Sized>(
+    robot: &K,
+    grid: &Grid,
+    opts: &ScanOptions,
+    progress: &(dyn Fn(u64) + Sync),
+    cancel: &AtomicBool,
+) -> Result<ScanResult, ScanError> {
+    let model = robot.model();
+    let names_match = grid.joint_names().len() == model.dof()
+        && grid
+            .joint_names()
+            .iter()
+            .zip(&model.joints)
+            .all(|(n, j)| *n == j.name);
+    if grid.robot() != model.name || !names_match {
+        return Err(ScanError::GridMismatch {
+            grid: grid.robot().to_string(),
+            robot: model.name.clone(),
+        });
+    }
+    opts.measure.validate(model)?;
+    if !(opts.threshold.is_finite() && opts.threshold >= 0.0) {
+        return Err(ScanError::BadThreshold(opts.threshold));
+    }
+    opts.histogram.validate()?;
+    if opts.max_halo == 0 {
+        return Err(ScanError::BadOption {
+            name: "max_halo",
+            value: 0,
+        });
+    }
+    if opts.chunk_len == Some(0) {
+        return Err(ScanError::BadOption {
+            name: "chunk_len",
+            value: 0,
+        });
+    }
+    if opts.sign_changes && model.dof() != 6 {
+        return Err(ScanError::SignChangesNeedSquare {
+            robot: model.name.clone(),
+            dof: model.dof(),
+        });
+    }
+    let setup = ScanSetup {
+        robot: model.name.clone(),
+        grid: grid.clone(),
+        measure: opts.measure,
+        threshold: opts.threshold,
+        max_listed: opts.max_listed,
+        sign_changes: opts.sign_changes,
+        max_brackets: opts.max_brackets,
+        histogram: opts.histogram,
+    };
+    let range = opts.shard.map_or(0..grid.len(), |s| s.range(grid.len()));
+    let pairs = opts.sign_changes;
+    let halo = if pairs {
+        grid.axes()
+            .iter()
+            .zip(grid.strides())
+            .filter(|(a, s)| a.count > 1 && **s <= opts.max_halo)
+            .map(|(_, s)| *s)
+            .max()
+            .unwrap_or(0)
+    } else {
+        0
+    };
+    let slice = range.end - range.start;
+    let chunk = opts.chunk_len.unwrap_or_else(|| auto_chunk(halo, slice));
+    let n_chunks = slice.div_ceil(chunk);
+    let bins = HistBins::new(&opts.histogram);
+    let naxes = grid.axes().len();
+    let separate_det = pairs && !opts.measure.is_signed();
+    let acc = (0..n_chunks)
+        .into_par_iter()
+        .fold(
+            || Worker {
+                robot,
+                grid,
+                eval: Evaluator::new(opts.measure, model),
+                separate_det,
+                vals: Vec::new(),
+                dets: Vec::new(),
+                q: vec![0.0; model.dof()],
+                digits: Vec::with_capacity(naxes),
+                acc: Acc::new(opts, naxes),
+            },
+            |mut w, c| {
+                if cancel.load(AtomicOrdering::Relaxed) {
+                    return w;
+                }
+                let lo = range.start + c * chunk;
+                let hi = (lo + chunk).min(range.end);
+                if w.chunk(lo, hi, halo, pairs, opts.threshold, &bins, cancel) {
+                    progress(hi - lo);
+                }
+                w
+            },
+        )
+        .map(|w| w.acc)
+        .reduce(|| Acc::new(opts, naxes), Acc::merge);
+    let result = acc.finish(setup);
+    if result.points < slice {
+        return Err(ScanError::Cancelled {
+            partial: Box::new(result),
+        });
+    }
+    Ok(result)
+}
+
+impl ScanResult {
+    /// Number of points of the whole grid.
+    pub fn grid_len(&self) -> u64 {
+        self.setup.grid.len()
+    }
+
+    /// Whether the result covers the whole grid.
+    pub fn is_complete(&self) -> bool {
+        self.coverage == [[0, self.grid_len()]] || (self.grid_len() == 0 && self.points == 0)
+    }
+
+    /// Merges `other` (another shard of the same scan) into `self`: exactly the result a single
+    /// run over both slices gives. Errors if the setups differ or the coverages overlap.
+    pub fn merge(&mut self, other: ScanResult) -> Result<(), ScanError> {
+        check_same_setup(&self.setup, &other.setup)?;
+        // Both coverages are sorted and disjoint; check the union for overlaps.
+        let mut all: Vec<([u64; 2], bool)> = self
+            .coverage
+            .iter()
+            .map(|r| (*r, false))
+            .chain(other.coverage.iter().map(|r| (*r, true)))
+            .collect();
+        all.sort_unstable_by_key(|(r, _)| *r);
+        for w in all.windows(2) {
+            if w[1].0[0] < w[0].0[1] {
+                return Err(ScanError::Overlap {
+                    a: w[0].0,
+                    b: w[1].0,
+                });
+            }
+        }
+        let mut coverage = std::mem::take(&mut self.coverage);
+        coverage.extend(other.coverage);
+        self.coverage = coalesce(coverage);
+        self.points += other.points;
+        self.non_finite += other.non_finite;
+        if let Some(m) = other.min
+            && self
+                .min
+                .as_ref()
+                .is_none_or(|s| point_key(&m) < point_key(s))
+        {
+            self.min = Some(m);
+        }
+        if let Some(m) = other.max
+            && self.max.as_ref().is_none_or(|s| {
+                let (a, b) = (m.value.abs(), s.value.abs());
+                a > b || (a == b && m.index < s.index)
+            })
+        {
+            self.max = Some(m);
+        }
+        self.below_threshold += other.below_threshold;
+        self.below = smallest_union(
+            std::mem::take(&mut self.below),
+            other.below,
+            self.setup.max_listed,
+            point_key,
+        );
+        self.sign_changes += other.sign_changes;
+        for (a, b) in self
+            .sign_changes_per_axis
+            .iter_mut()
+            .zip(other.sign_changes_per_axis)
+        {
+            *a += b;
+        }
+        self.brackets = smallest_union(
+            std::mem::take(&mut self.brackets),
+            other.brackets,
+            self.setup.max_brackets,
+            bracket_key,
+        );
+        let h = &mut self.histogram;
+        h.zero += other.histogram.zero;
+        h.underflow += other.histogram.underflow;
+        h.overflow += other.histogram.overflow;
+        for (a, b) in h.counts.iter_mut().zip(other.histogram.counts) {
+            *a += b;
+        }
+        Ok(())
+    }
+
+    /// Merges any number of shard results (in any order).
+    pub fn merge_all(results: impl IntoIterator<Item = ScanResult>) -> Result<ScanResult, ScanError> {
+        let mut it = results.into_iter();
+        let mut acc = it.next().ok_or(ScanError::NothingToMerge)?;
+        for r in it {
+            acc.merge(r)?;
+        }
+        Ok(acc)
+    }
+
+    /// Pretty JSON (lossless for every `f64`).
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("scan results contain only finite numbers")
+    }
+
+    /// Reads a result written by [`ScanResult::to_json`], checking its internal consistency.
+    pub fn from_json(text: &str) -> Result<ScanResult, ScanError> {
+        let r: ScanResult = serde_json::from_str(text).map_err(|e| ScanError::Json(e.to_string()))?;
+        let naxes = r.setup.grid.axes().len();
+        let covered: u64 = r.coverage.iter().map(|c| c[1].saturating_sub(c[0])).sum();
+        if r.sign_changes_per_axis.len() != naxes
+            || r.histogram.counts.len() != r.setup.histogram.bins as usize
+            || r.histogram.spec != r.setup.histogram
+            || covered != r.points
+            || coalesce(r.coverage.clone()) != r.coverage
+            || r.coverage.last().is_some_and(|c| c[1] > r.grid_len())
+        {
+            return Err(ScanError::Json(
+                "inconsistent scan result (coverage, axes or histogram bins)".into(),
+            ));
+        }
+        Ok(r)
+    }
+}
+
+fn check_same_setup(a: &ScanSetup, b: &ScanSetup) -> Result<(), ScanError> {
+    let what = if a.robot != b.robot {
+        format!("robots (`{}` vs `{}`)", a.robot, b.robot)
+    } else if a.grid != b.grid {
+        format!("grids ({} vs {})", a.grid.describe(), b.grid.describe())
+    } else if a.measure != b.measure {
+        format!("measures ({:?} vs {:?})", a.measure, b.measure)
+    } else if a.threshold != b.threshold {
+        format!("thresholds ({} vs {})", a.threshold, b.threshold)
+    } else if a.histogram != b.histogram {
+        format!("histograms ({:?} vs {:?})", a.histogram, b.histogram)
+    } else if a != b {
+        "list bounds or sign-change settings".to_string()
+    } else {
+        return Ok(());
+    };
+    Err(ScanError::MergeMismatch(what))
+}
+
+fn smallest_union<T>(a: Vec<T>, b: Vec<T>, cap: usize, key: fn(&T) -> Key) -> Vec<T> {
+    let mut all: Vec<(Key, T)> = a.into_iter().chain(b).map(|x| (key(&x), x)).collect();
+    all.sort_by(|x, y| x.0.cmp(&y.0));
+    all.truncate(cap);
+    all.into_iter().map(|(_, x)| x).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::interpreter::DhRobot;
+    use crate::singularity::grid::AngleUnit;
+    use std::sync::atomic::AtomicU64;
+
+    fn robot(name: &str) -> DhRobot {
+        let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        DhRobot::from_path(std::path::Path::new(&path)).unwrap()
+    }
+
+    /// Brute force over every point and every neighbour pair, for comparison.
+    fn brute(r: &DhRobot, g: &Grid, threshold: f64) -> (u64, u64, Vec<u64>, u64) {
+        let mut below = 0;
+        let mut signs = 0;
+        let mut per_axis = vec![0; g.axes().len()];
+        let mut argmin = (f64::INFINITY, 0);
+        for i in 0..g.len() {
+            let d = r.det(&g.point(i).unwrap()).unwrap();
+            if d.abs() < threshold {
+                below += 1;
+            }
+            if d.abs() < argmin.0 {
+                argmin = (d.abs(), i);
+            }
+            for a in 0..g.axes().len() {
+                if let Some(j) = g.neighbor(i, a) {
+                    let e = r.det(&g.point(j).unwrap()).unwrap();
+                    if d * e < 0.0 {
+                        signs += 1;
+                        per_axis[a] += 1;
+                    }
+                }
+            }
+        }
+        (below, signs, per_axis, argmin.1)
+    }
+
+    #[test]
+    fn scan_matches_brute_force_with_every_chunking() {
+        // Articulated arm around its elbow: det changes sign across theta3 ~ 0.
+        let r = robot("articulated-duj");
+        let g = Grid::parse(
+            r.model(),
+            "theta3=-3:3:0.5,theta5=-50:50:10,theta6=-50:50:25",
+            "theta2=4,theta4=57",
+            AngleUnit::Degrees,
+        )
+        .unwrap();
+        let (below, signs, per_axis, argmin) = brute(&r, &g, 1e-3);
+        assert!(signs > 0, "the grid must cross a singular surface");
+        let cancel = AtomicBool::new(false);
+        let mut reference: Option<ScanResult> = None;
+        for (chunk, halo) in [(None, 1 << 16), (Some(1), 1), (Some(7), 5), (Some(100), 1 << 16)] {
+            let opts = ScanOptions {
+                threshold: 1e-3,
+                chunk_len: chunk,
+                max_halo: halo,
+                max_listed: 5,
+                max_brackets: 3,
+                ..ScanOptions::default()
+            };
+            let done = AtomicU64::new(0);
+            let res = scan(
+                &r,
+                &g,
+                &opts,
+                &|n| {
+                    done.fetch_add(n, AtomicOrdering::Relaxed);
+                },
+                &cancel,
+            )
+            .unwrap();
+            assert_eq!(done.load(AtomicOrdering::Relaxed), g.len());
+            assert_eq!(res.points, g.len());
+            assert!(res.is_complete());
+            assert_eq!(res.below_threshold, below);
+            assert_eq!(res.sign_changes, signs);
+            assert_eq!(res.sign_changes_per_axis, per_axis);
+            assert_eq!(res.min.as_ref().unwrap().index, argmin);
+            let hist_total: u64 = res.histogram.counts.iter().sum::<u64>()
+                + res.histogram.zero
+                + res.histogram.underflow
+                + res.histogram.overflow;
+            assert_eq!(hist_total, g.len());
+            for b in &res.brackets {
+                assert!(b.lower.value * b.upper.value < 0.0);
+                assert_eq!(r.det(&b.lower.q).unwrap(), b.lower.value);
+                assert_eq!(r.det(&b.upper.q).unwrap(), b.upper.value);
+            }
+            if let Some(reference) = &reference {
+                assert_eq!(&res, reference, "chunking {chunk:?}/{halo} changed the result");
+            } else {
+                reference = Some(res);
+            }
+        }
+    }
+
+    #[test]
+    fn cancel_returns_a_partial_mergeable_result() {
+        let r = robot("cylindrical2-duj");
+        let g = Grid::parse(
+            r.model(),
+            "theta5=-50:50:5,theta6=-50:50:5",
+            "r=0.5",
+            AngleUnit::Degrees,
+        )
+        .unwrap();
+        let cancel = AtomicBool::new(true);
+        let e = scan(&r, &g, &ScanOptions::default(), &|_| {}, &cancel).unwrap_err();
+        let ScanError::Cancelled { partial } = e else {
+            panic!("expected Cancelled, got {e:?}")
+        };
+        assert_eq!(partial.points, 0);
+        assert!(!partial.is_complete());
+        // Cancelling from the progress callback after the first chunk.
+        let cancel = AtomicBool::new(false);
+        let opts = ScanOptions {
+            chunk_len: Some(16),
+            ..ScanOptions::default()
+        };
+        let e = scan(
+            &r,
+            &g,
+            &opts,
+            &|_| cancel.store(true, AtomicOrdering::Relaxed),
+            &cancel,
+        )
+        .unwrap_err();
+        let ScanError::Cancelled { partial } = e else {
+            panic!()
+        };
+        assert!(partial.points > 0 && partial.points < g.len());
+        let covered: u64 = partial.coverage.iter().map(|c| c[1] - c[0]).sum();
+        assert_eq!(covered, partial.points);
+    }
+
+    #[test]
+    fn bad_options_are_typed_errors() {
+        let r = robot("cylindrical2-duj");
+        let other = robot("spherical-duj");
+        let g = Grid::parse(r.model(), "theta5=0:10:5", "r=0.5", AngleUnit::Degrees).unwrap();
+        let c = AtomicBool::new(false);
+        let run = |o: ScanOptions| scan(&r, &g, &o, &|_| {}, &c).unwrap_err();
+        assert_eq!(
+            run(ScanOptions {
+                threshold: -1.0,
+                ..Default::default()
+            }),
+            ScanError::BadThreshold(-1.0)
+        );
+        assert!(matches!(
+            run(ScanOptions {
+                measure: Measure::SigmaMin { length_scale: -2.0 },
+                ..Default::default()
+            }),
+            ScanError::Measure(MeasureError::BadLengthScale(l)) if l == -2.0
+        ));
+        assert!(matches!(
+            run(ScanOptions {
+                histogram: HistogramSpec {
+                    log10_min: 1.0,
+                    log10_max: 1.0,
+                    bins: 3
+                },
+                ..Default::default()
+            }),
+            ScanError::BadHistogram(_)
+        ));
+        assert!(matches!(
+            run(ScanOptions {
+                chunk_len: Some(0),
+                ..Default::default()
+            }),
+            ScanError::BadOption {
+                name: "chunk_len",
+                ..
+            }
+        ));
+        let e = scan(&other, &g, &ScanOptions::default(), &|_| {}, &c).unwrap_err();
+        assert!(matches!(e, ScanError::GridMismatch { .. }));
+        assert!(e.to_string().contains("cylindrical2-duj"));
+    }
+
+    #[test]
+    fn merge_rejects_overlaps_and_mismatches() {
+        let r = robot("cylindrical2-duj");
+        let g = Grid::parse(r.model(), "theta5=-50:50:10", "r=0.5", AngleUnit::Degrees).unwrap();
+        let c = AtomicBool::new(false);
+        let shard = |k| ScanOptions {
+            shard: Some(Shard::new(k, 2).unwrap()),
+            ..Default::default()
+        };
+        let s0 = scan(&r, &g, &shard(0), &|_| {}, &c).unwrap();
+        let mut twice = s0.clone();
+        assert!(matches!(
+            twice.merge(s0.clone()),
+            Err(ScanError::Overlap { .. })
+        ));
+        let other = scan(
+            &r,
+            &g,
+            &ScanOptions {
+                threshold: 0.5,
+                ..shard(1)
+            },
+            &|_| {},
+            &c,
+        )
+        .unwrap();
+        let mut a = s0.clone();
+        let e = a.merge(other).unwrap_err();
+        assert!(e.to_string().contains("thresholds"), "{e}");
+        assert_eq!(
+            ScanResult::merge_all(Vec::new()),
+            Err(ScanError::NothingToMerge)
+        );
+        let json = s0.to_json();
+        assert_eq!(ScanResult::from_json(&json).unwrap(), s0);
+        assert!(matches!(
+            ScanResult::from_json("{"),
+            Err(ScanError::Json(_))
+        ));
+    }
+}

@@ -5,6 +5,7 @@
 //! Poses are `T_base_last` (homogeneous 4×4, metres); joint vectors are in declaration order
 //! (radians / metres).
 
+pub mod numeric;
 mod types;
 
 pub use types::*;

@@ -1,0 +1,686 @@
+//! The paper's iterative inverse (Section 3.2, Fig. 3), every branch tracked on its own, with
+//! an optional Newton tail.
+//!
+//! # Algorithm
+//! For a target `T = (B_R_last, B_P_last)` and each (arm branch `b`, wrist offset class `σ`):
+//! 1. zero-offset initial guess `B_P_F = B_P_last`;
+//! 2. arm branch `b` in closed form for `B_P_F` → arm joints; the robot's forearm chain
+//!    (`Kinematics::forearm_unchecked`) gives `B_T_F`; the wrist reaches the *exact*
+//!    commanded orientation `F_R_last = B_R_Fᵀ B_R_last` (so the orientation error stays at
+//!    round-off in every iteration), and its offset vector `F_P_last` is that of class `σ`;
+//! 3. CPE (Eq. 11) `= |B_P_last − (B_P_F + B_R_F F_P_last)|`, which is exactly the position
+//!    error of forward kinematics at the current joints; stop below
+//!    [`IterativeOptions::tolerance`];
+//! 4. Eq. 7: `B_P_F = B_P_last − B_R_F F_P_last`, back to 2.
+//!
+//! `F_P_last` is computed either as the paper does, from the wrist angles solved in this
+//! iteration (`OffsetMode::WristAngles`: wrist closed form, then the wrist chain
+//! `Kinematics::wrist_unchecked`), or directly from the ERRATA's bisector identity
+//! (`OffsetMode::Bisector`, the default: `F_P_H = σ L normalize(F_R_H ŷ + ẑ)`, no wrist
+//! angles in the loop; the wrist is solved once at the end). The two are the same iteration
+//! (a test checks that their CPE sequences agree), so the DUJ wrist's four solutions need two
+//! runs per arm branch: the twins of a class share the offset and both are returned.
+//!
+//! CPE after the first iteration is `|F_P_last| = L` (41 mm) whatever the pose: the
+//! zero-offset guess puts the forearm origin on the target, and the hand lands one offset
+//! away. Thereafter the error contracts by about `L / (2 r)` per iteration (ERRATA), `r` the
+//! moment arm of the regional arm.
+//!
+//! # Newton tail
+//! Once CPE is below [`IterativeOptions::newton_threshold`], the remaining steps are Newton
+//! steps on the three position residuals with the orientation constraint exact: solve
+//! `J Δq = [e; 0]` with the robot's 6×6 Jacobian at the current joints (`e` the position
+//! residual, zero angular velocity), move the arm joints by their part of `Δq`, and re-solve
+//! the wrist in closed form. That is Newton's method on `g(x) = p_hand(x) − B_P_last` for the
+//! arm variables `x`, with `∂g/∂x` the Schur complement of the wrist's rotational block; it
+//! converges quadratically. A Newton step that does not decrease CPE is discarded and the
+//! branch continues by fixed-point steps.
+//!
+//! Measured over 1000 random Table-1 poses per robot (`tests/ik_convergence.rs`,
+//! `newton_tail_savings`): to reach 1e-10 m the pure iteration needs a median of 6
+//! (cylindrical, spherical) to 7 (articulated) iterations and up to ~15–20; with the Newton
+//! tail from 1e-3 m the median is 3–4 (first iteration, one or two fixed-point steps, one or
+//! two Newton steps), and the long tails disappear (max ≈ 6) because Newton does not depend on
+//! the contraction ratio `L/(2r)`. Each Newton step costs a Jacobian and a 6×6 LU, several
+//! times a fixed-point step, so the saving in time is smaller than in iterations; it matters
+//! most for slowly contracting branches (small moment arm).
+//!
+//! # Failure detection
+//! A branch ends, reported in its [`BranchTrace`], when the arm branch becomes unreachable
+//! ([`BranchOutcome::Unreachable`], also when the zero-offset guess itself is out of reach),
+//! the arm or wrist is singular ([`BranchOutcome::Singular`]), CPE grows for
+//! [`IterativeOptions::divergence_window`] consecutive iterations or exceeds 100 × its first
+//! value ([`BranchOutcome::Diverged`]), the CPE ratio stays above
+//! [`IterativeOptions::stagnation_ratio`] for [`IterativeOptions::stagnation_window`]
+//! iterations ([`BranchOutcome::Stagnated`]), or the iteration cap is hit
+//! ([`BranchOutcome::IterationLimit`]). Nothing is looped on and nothing NaN is returned.
+
+use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
+
+use crate::ik::arm::ArmGeometry;
+use crate::ik::types::{IkError, Method, Solution, rotation, translation, validate_pose, verify};
+use crate::ik::wrist::{OffsetClass, WristGeometry, WristSolution};
+use crate::robot::Kinematics;
+
+/// A regional-arm position solver the iterative method can drive: given the forearm origin
+/// `B_P_F` (metres, robot base frame), the arm joints of one branch.
+pub trait ArmInverse {
+    /// Number of branches (stable indices `0..branch_count()`).
+    fn branch_count(&self) -> usize;
+    /// Arm joint values (order of [`ArmInverse::joints`]) of `branch` for `p_f`.
+    fn solve_branch(&self, p_f: &Vector3<f64>, branch: usize) -> Result<[f64; 3], IkError>;
+    /// Joint-vector indices of the arm joints.
+    fn joints(&self) -> [usize; 3];
+}
+
+impl ArmInverse for ArmGeometry {
+    fn branch_count(&self) -> usize {
+        ArmGeometry::branch_count(self)
+    }
+    fn solve_branch(&self, p_f: &Vector3<f64>, branch: usize) -> Result<[f64; 3], IkError> {
+        ArmGeometry::solve_branch(self, p_f, branch)
+    }
+    fn joints(&self) -> [usize; 3] {
+        ArmGeometry::joints(self)
+    }
+}
+
+/// A wrist orientation solver the iterative method can drive.
+pub trait WristInverse {
+    /// The offset classes (one run per class and arm branch).
+    fn classes(&self) -> &[OffsetClass];
+    /// `F_P_last` (metres, in `{F}`) shared by the class's solutions reaching `f_r_last`.
+    fn offset_vector(
+        &self,
+        f_r_last: &Matrix3<f64>,
+        class: OffsetClass,
+    ) -> Result<Vector3<f64>, IkError>;
+    /// The class's wrist solutions reaching `f_r_last` (joint values, order of
+    /// [`WristInverse::joints`]).
+    fn solve_class(
+        &self,
+        f_r_last: &Matrix3<f64>,
+        class: OffsetClass,
+    ) -> Result<Vec<WristSolution>, IkError>;
+    /// Joint-vector indices of the wrist joints.
+    fn joints(&self) -> [usize; 3];
+}
+
+impl WristInverse for WristGeometry {
+    fn classes(&self) -> &[OffsetClass] {
+        WristGeometry::classes(self)
+    }
+    fn offset_vector(
+        &self,
+        f_r_last: &Matrix3<f64>,
+        class: OffsetClass,
+    ) -> Result<Vector3<f64>, IkError> {
+        WristGeometry::offset_vector(self, f_r_last, class)
+    }
+    fn solve_class(
+        &self,
+        f_r_last: &Matrix3<f64>,
+        class: OffsetClass,
+    ) -> Result<Vec<WristSolution>, IkError> {
+        WristGeometry::solve_class(self, f_r_last, class)
+    }
+    fn joints(&self) -> [usize; 3] {
+        WristGeometry::joints(self)
+    }
+}
+
+/// How each iteration obtains the wrist offset vector `F_P_last`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OffsetMode {
+    /// ERRATA's bisector identity: no wrist angles in the loop (default).
+    Bisector,
+    /// As printed (Fig. 3): solve the wrist angles, evaluate the wrist chain's position.
+    WristAngles,
+}
+
+/// Settings of the iterative method. Lengths in metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IterativeOptions {
+    /// Stop when CPE is below this, metres (default 1e-10).
+    pub tolerance: f64,
+    /// Iteration cap per branch run, fixed-point and Newton steps together (default 100).
+    pub max_iterations: usize,
+    /// Switch to Newton steps below this CPE, metres; `None` for the paper's pure iteration
+    /// (default `Some(1e-3)`).
+    pub newton_threshold: Option<f64>,
+    /// Source of `F_P_last` in each iteration (default [`OffsetMode::Bisector`]).
+    pub offset_mode: OffsetMode,
+    /// A CPE ratio above this counts as no progress (default 0.95).
+    pub stagnation_ratio: f64,
+    /// This many no-progress iterations in a row end the run as stagnated (default 8).
+    pub stagnation_window: usize,
+    /// This many CPE increases in a row end the run as diverged (default 4).
+    pub divergence_window: usize,
+    /// A converged run's solutions are kept if FK closes to this, metres and radians
+    /// (default 1e-9).
+    pub accept_tolerance: f64,
+}
+
+impl Default for IterativeOptions {
+    fn default() -> Self {
+        IterativeOptions {
+            tolerance: 1e-10,
+            max_iterations: 100,
+            newton_threshold: Some(1e-3),
+            offset_mode: OffsetMode::Bisector,
+            stagnation_ratio: 0.95,
+            stagnation_window: 8,
+            divergence_window: 4,
+            accept_tolerance: 1e-9,
+        }
+    }
+}
+
+impl IterativeOptions {
+    /// The paper's iteration as printed: no Newton tail, wrist angles solved every iteration.
+    pub fn paper() -> Self {
+        IterativeOptions {
+            newton_threshold: None,
+            offset_mode: OffsetMode::WristAngles,
+            ..Self::default()
+        }
+    }
+}
+
+/// How one branch run ended.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BranchOutcome {
+    /// CPE fell below the tolerance.
+    Converged,
+    /// The arm branch could not reach the forearm position (at the given iteration, 1-based;
+    /// iteration 1 means the zero-offset guess is out of reach).
+    Unreachable {
+        /// Iteration at which it happened.
+        iteration: usize,
+        /// The arm solver's reason.
+        reason: String,
+    },
+    /// The arm or wrist was singular.
+    Singular {
+        /// Iteration at which it happened.
+        iteration: usize,
+        /// The solver's reason.
+        reason: String,
+    },
+    /// CPE kept growing.
+    Diverged,
+    /// CPE stopped decreasing.
+    Stagnated,
+    /// The iteration cap was hit while still making progress.
+    IterationLimit,
+}
+
+/// The record of one branch run: Fig. 4's curve for one (arm branch, offset class).
+#[derive(Clone, Debug, PartialEq)]
+pub struct BranchTrace {
+    /// Arm branch index (see [`crate::ik::arm`]).
+    pub branch: usize,
+    /// Wrist offset class.
+    pub class: OffsetClass,
+    /// CPE after each iteration (Eq. 11), metres: `cpe[0]` is after the zero-offset initial
+    /// guess (= `L` for a DUJ wrist).
+    pub cpe: Vec<f64>,
+    /// How many of the iterations were Newton steps (they are the last ones).
+    pub newton_steps: usize,
+    /// How the run ended.
+    pub outcome: BranchOutcome,
+    /// The last joint vector (radians / metres; the class's first wrist solution), if the
+    /// run got as far as one: a seed for a numeric fallback when the run failed.
+    pub last_joints: Option<Vec<f64>>,
+    /// FK-verified solutions of a converged run (both twins of a DUJ class).
+    pub solutions: Vec<Solution>,
+}
+
+impl BranchTrace {
+    /// Total iterations of the run.
+    pub fn iterations(&self) -> usize {
+        self.cpe.len()
+    }
+}
+
+/// Everything the iterative method found for one pose.
+#[derive(Clone, Debug, PartialEq)]
+pub struct IterativeResult {
+    /// One trace per (arm branch, offset class), in branch-major order.
+    pub traces: Vec<BranchTrace>,
+}
+
+impl IterativeResult {
+    /// All solutions of all converged runs (not deduplicated: distinct runs converge to
+    /// distinct solutions except at coincidences).
+    pub fn solutions(&self) -> Vec<Solution> {
+        self.traces
+            .iter()
+            .flat_map(|t| t.solutions.iter().cloned())
+            .collect()
+    }
+}
+
+fn split(t: &Matrix4<f64>) -> (Matrix3<f64>, Vector3<f64>) {
+    (rotation(t), translation(t))
+}
+
+/// Runs the iterative method on every (arm branch, offset class) of `robot` for `pose`
+/// (`T_base_last`, metres), with the robot's own `[ik]` arm and wrist.
+///
+/// Errors: a bad pose ([`validate_pose`]), or [`IkError::Unsupported`] if the robot has no
+/// (valid) `[ik]` structure. Failed branches are not errors: see each trace's outcome.
+pub fn iterate(
+    robot: &dyn Kinematics,
+    pose: &Matrix4<f64>,
+    opts: &IterativeOptions,
+) -> Result<IterativeResult, IkError> {
+    let arm = ArmGeometry::from_robot(robot)?;
+    let wrist = WristGeometry::from_robot(robot)?;
+    iterate_with(robot, &arm, &wrist, pose, opts)
+}
+
+/// [`iterate`] with explicit arm and wrist solvers (any [`ArmInverse`] / [`WristInverse`]).
+pub fn iterate_with<A, W>(
+    robot: &dyn Kinematics,
+    arm: &A,
+    wrist: &W,
+    pose: &Matrix4<f64>,
+    opts: &IterativeOptions,
+) -> Result<IterativeResult, IkError>
+where
+    A: ArmInverse + ?Sized,
+    W: WristInverse + ?Sized,
+{
+    validate_pose(pose)?;
+    check_options(opts)?;
+    let mut traces = Vec::with_capacity(arm.branch_count() * wrist.classes().len());
+    for branch in 0..arm.branch_count() {
+        for &class in wrist.classes() {
+            traces.push(run_branch(robot, arm, wrist, pose, branch, class, opts));
+        }
+    }
+    Ok(IterativeResult { traces })
+}
+
+fn check_options(opts: &IterativeOptions) -> Result<(), IkError> {
+    let ok = opts.tolerance.is_finite()
+        && opts.tolerance > 0.0
+        && opts.max_iterations > 0
+        && opts
+            .newton_threshold
+            .is_none_or(|t| t.is_finite() && t > 0.0)
+        && opts.stagnation_ratio.is_finite()
+        && opts.stagnation_ratio > 0.0
+        && opts.stagnation_window > 0
+        && opts.divergence_window > 0
+        && opts.accept_tolerance.is_finite()
+        && opts.accept_tolerance > 0.0;
+    if ok {
+        Ok(())
+    } else {
+        Err(IkError::Unsupported(format!(
+            "invalid iterative options {opts:?}"
+        )))
+    }
+}
+
+/// Current state of a run: joints, forearm pose, hand position error.
+struct State {
+    q: Vec<f64>,
+    r_f: Matrix3<f64>,
+    offset: Vector3<f64>,
+    p_hand: Vector3<f64>,
+    cpe: f64,
+}
+
+/// Arm branch → joints, forearm → wrist offset → CPE. `Err((singular?, reason))`.
+#[allow(clippy::too_many_arguments)]
+fn evaluate<A, W>(
+    robot: &dyn Kinematics,
+    arm: &A,
+    wrist: &W,
+    q: &mut [f64],
+    x: &[f64; 3],
+    target: (&Matrix3<f64>, &Vector3<f64>),
+    class: OffsetClass,
+    mode: OffsetMode,
+) -> Result<State, IkError>
+where
+    A: ArmInverse + ?Sized,
+    W: WristInverse + ?Sized,
+{
+    for (&j, &v) in arm.joints().iter().zip(x) {
+        q[j] = v;
+    }
+    let t_f = robot
+        .forearm_unchecked(q)
+        .ok_or_else(|| IkError::Unsupported("robot has no forearm chain".into()))?;
+    let (r_f, p_f) = split(&t_f);
+    let f_r_last = r_f.transpose() * target.0;
+    let offset = match mode {
+        OffsetMode::Bisector => wrist.offset_vector(&f_r_last, class)?,
+        OffsetMode::WristAngles => {
+            let sols = wrist.solve_class(&f_r_last, class)?;
+            let sol = sols.first().ok_or_else(|| IkError::Unreachable {
+                reason: "wrist cannot reach the orientation".into(),
+            })?;
+            for (&j, &v) in wrist.joints().iter().zip(&sol.angles) {
+                q[j] = v;
+            }
+            let t_w = robot
+                .wrist_unchecked(q)
+                .ok_or_else(|| IkError::Unsupported("robot has no wrist chain".into()))?;
+            translation(&t_w)
+        }
+    };
+    let p_hand = p_f + r_f * offset;
+    let cpe = (target.1 - p_hand).norm();
+    if !cpe.is_finite() {
+        return Err(IkError::Singular("non-finite CPE".into()));
+    }
+    Ok(State {
+        q: q.to_vec(),
+        r_f,
+        offset,
+        p_hand,
+        cpe,
+    })
+}
+
+/// Writes the class's first wrist solution for the current forearm into `q`.
+fn set_wrist<W: WristInverse + ?Sized>(
+    wrist: &W,
+    q: &mut [f64],
+    r_f: &Matrix3<f64>,
+    r_target: &Matrix3<f64>,
+    class: OffsetClass,
+) -> Result<Vec<WristSolution>, IkError> {
+    let sols = wrist.solve_class(&(r_f.transpose() * r_target), class)?;
+    if let Some(s) = sols.first() {
+        for (&j, &v) in wrist.joints().iter().zip(&s.angles) {
+            q[j] = v;
+        }
+    }
+    Ok(sols)
+}
+
+/// One Newton step on the arm variables: `J Δq = [e; 0]`, arm part only.
+fn newton_arm_step<A: ArmInverse + ?Sized>(
+    robot: &dyn Kinematics,
+    arm: &A,
+    q: &[f64],
+    e: &Vector3<f64>,
+) -> Option<[f64; 3]> {
+    if q.len() != 6 {
+        return None;
+    }
+    let mut buf = [0.0; 36];
+    robot.jacobian_unchecked(q, &mut buf);
+    let j = Matrix6::from_column_slice(&buf);
+    let rhs = Vector6::new(e.x, e.y, e.z, 0.0, 0.0, 0.0);
+    let dq = j.lu().solve(&rhs)?;
+    let joints = arm.joints();
+    let x = [
+        q[joints[0]] + dq[joints[0]],
+        q[joints[1]] + dq[joints[1]],
+        q[joints[2]] + dq[joints[2]],
+    ];
+    x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+fn failure(err: IkError, iteration: usize) -> BranchOutcome {
+    match err {
+        IkError::Singular(reason) => BranchOutcome::Singular { iteration, reason },
+        other => BranchOutcome::Unreachable {
+            iteration,
+            reason: other.to_string(),
+        },
+    }
+}
+
+/// One (branch, class) run of the iteration; see the module docs.
+pub fn run_branch<A, W>(
+    robot: &dyn Kinematics,
+    arm: &A,
+    wrist: &W,
+    pose: &Matrix4<f64>,
+    branch: usize,
+    class: OffsetClass,
+    opts: &IterativeOptions,
+) -> BranchTrace
+where
+    A: ArmInverse + ?Sized,
+    W: WristInverse + ?Sized,
+{
+    let (r_t, p_t) = split(pose);
+    let mut trace = BranchTrace {
+        branch,
+        class,
+        cpe: Vec::new(),
+        newton_steps: 0,
+        outcome: BranchOutcome::IterationLimit,
+        last_joints: None,
+        solutions: Vec::new(),
+    };
+    let mut q = vec![0.0; robot.dof()];
+    let mut p_f = p_t; // zero-offset initial guess
+    let mut newton = opts.newton_threshold;
+    let mut growth = 0usize;
+    let mut slow = 0usize;
+    let mut state: Option<State> = None;
+    while trace.cpe.len() < opts.max_iterations {
+        let iteration = trace.cpe.len() + 1;
+        // Newton step if close enough, otherwise a fixed-point step.
+        let mut next = None;
+        if let (Some(threshold), Some(s)) = (newton, state.as_ref())
+            && s.cpe < threshold
+        {
+            let mut qw = s.q.clone();
+            let e = p_t - s.p_hand;
+            let ok = set_wrist(wrist, &mut qw, &s.r_f, &r_t, class).is_ok();
+            match newton_arm_step(robot, arm, &qw, &e).filter(|_| ok) {
+                Some(x) => {
+                    match evaluate(
+                        robot,
+                        arm,
+                        wrist,
+                        &mut qw,
+                        &x,
+                        (&r_t, &p_t),
+                        class,
+                        opts.offset_mode,
+                    ) {
+                        Ok(n) if n.cpe < s.cpe => {
+                            trace.newton_steps += 1;
+                            next = Some(n);
+                        }
+                        _ => newton = None,
+                    }
+                }
+                None => newton = None,
+            }
+        }
+        let next = match next {
+            Some(n) => n,
+            None => {
+                let x = match arm.solve_branch(&p_f, branch) {
+                    Ok(x) => x,
+                    Err(e) => {
+                        trace.outcome = failure(e, iteration);
+                        break;
+                    }
+                };
+                match evaluate(
+                    robot,
+                    arm,
+                    wrist,
+                    &mut q,
+                    &x,
+                    (&r_t, &p_t),
+                    class,
+                    opts.offset_mode,
+                ) {
+                    Ok(n) => n,
+                    Err(e) => {
+                        trace.outcome = failure(e, iteration);
+                        break;
+                    }
+                }
+            }
+        };
+        let prev = trace.cpe.last().copied();
+        trace.cpe.push(next.cpe);
+        q.clone_from(&next.q);
+        p_f = p_t - next.r_f * next.offset;
+        let cpe = next.cpe;
+        state = Some(next);
+        if cpe < opts.tolerance {
+            trace.outcome = BranchOutcome::Converged;
+            break;
+        }
+        if let Some(prev) = prev {
+            growth = if cpe > prev { growth + 1 } else { 0 };
+            slow = if cpe > opts.stagnation_ratio * prev {
+                slow + 1
+            } else {
+                0
+            };
+            if growth >= opts.divergence_window || cpe > 100.0 * trace.cpe[0].max(opts.tolerance) {
+                trace.outcome = BranchOutcome::Diverged;
+                break;
+            }
+            if slow >= opts.stagnation_window {
+                trace.outcome = BranchOutcome::Stagnated;
+                break;
+            }
+        }
+    }
+    let Some(state) = state else {
+        return trace;
+    };
+    let mut q = state.q;
+    let sols = set_wrist(wrist, &mut q, &state.r_f, &r_t, class);
+    trace.last_joints = Some(q.clone());
+    if trace.outcome != BranchOutcome::Converged {
+        return trace;
+    }
+    match sols {
+        Ok(sols) => {
+            for s in sols {
+                let mut qq = q.clone();
+                for (&j, &v) in wrist.joints().iter().zip(&s.angles) {
+                    qq[j] = v;
+                }
+                let sol = verify(robot, pose, qq, trace.cpe.len(), Method::Iterative);
+                if sol.position_error <= opts.accept_tolerance
+                    && sol.orientation_error <= opts.accept_tolerance
+                {
+                    trace.solutions.push(sol);
+                }
+            }
+        }
+        Err(e) => {
+            let iteration = trace.cpe.len();
+            trace.outcome = failure(e, iteration);
+        }
+    }
+    trace
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::DhRobot;
+
+    fn robot(name: &str) -> DhRobot {
+        let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    #[test]
+    fn first_cpe_is_the_offset_and_runs_converge() {
+        let robot = robot("spherical-duj");
+        let q = [0.4, 0.3, 0.9, 1.0, 0.3, -0.4];
+        let pose = robot.fk_unchecked(&q);
+        let res = iterate(&robot, &pose, &IterativeOptions::paper()).unwrap();
+        assert_eq!(res.traces.len(), 4);
+        for t in &res.traces {
+            assert!((t.cpe[0] - 0.041).abs() < 1e-12, "{:?}", t.cpe);
+            assert_eq!(t.outcome, BranchOutcome::Converged, "{t:?}");
+            assert_eq!(t.solutions.len(), 2);
+            assert_eq!(t.newton_steps, 0);
+        }
+        let all = res.solutions();
+        assert!(all.iter().any(|s| {
+            s.joints
+                .iter()
+                .zip(&q)
+                .all(|(a, b)| crate::ik::wrap_angle(a - b).abs() < 1e-8)
+        }));
+    }
+
+    #[test]
+    fn bisector_and_wrist_angle_modes_are_the_same_iteration() {
+        let robot = robot("articulated-duj");
+        let q = [0.3, 0.5, -0.9, 0.7, -0.4, 0.35];
+        let pose = robot.fk_unchecked(&q);
+        let paper = iterate(&robot, &pose, &IterativeOptions::paper()).unwrap();
+        let bisector = iterate(
+            &robot,
+            &pose,
+            &IterativeOptions {
+                newton_threshold: None,
+                ..IterativeOptions::default()
+            },
+        )
+        .unwrap();
+        for (a, b) in paper.traces.iter().zip(&bisector.traces) {
+            assert_eq!(a.cpe.len(), b.cpe.len());
+            for (x, y) in a.cpe.iter().zip(&b.cpe) {
+                assert!(
+                    (x - y).abs() < 1e-12 + 1e-9 * x,
+                    "{:?} vs {:?}",
+                    a.cpe,
+                    b.cpe
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn bad_options_and_poses_are_errors() {
+        let robot = robot("cylindrical1-duj");
+        let pose = robot.fk_unchecked(&[0.1, 0.2, 0.5, 0.1, 0.1, 0.1]);
+        let bad = IterativeOptions {
+            tolerance: f64::NAN,
+            ..IterativeOptions::default()
+        };
+        assert!(matches!(
+            iterate(&robot, &pose, &bad),
+            Err(IkError::Unsupported(_))
+        ));
+        let mut p = pose;
+        p[(0, 0)] = 2.0;
+        assert!(matches!(
+            iterate(&robot, &p, &IterativeOptions::default()),
+            Err(IkError::NotARotation { .. })
+        ));
+    }
+
+    #[test]
+    fn unreachable_initial_guess_is_reported() {
+        let robot = robot("articulated-duj");
+        // Far outside the reach (L1 + L2 + L3 = 2 m).
+        let mut pose = Matrix4::identity();
+        pose[(0, 3)] = 3.0;
+        let res = iterate(&robot, &pose, &IterativeOptions::default()).unwrap();
+        for t in &res.traces {
+            assert!(
+                matches!(t.outcome, BranchOutcome::Unreachable { iteration: 1, .. }),
+                "{t:?}"
+            );
+            assert!(t.solutions.is_empty() && t.cpe.is_empty());
+        }
+    }
+}

@@ -1,0 +1,312 @@
+//! The IK driver: picks the closed form, the iterative method or the numeric solver from the
+//! robot's `[ik]` section, and returns FK-verified solutions.
+//!
+//! Strategy ([`strategy`]):
+//! - `whole = "cartesian-duj"` / `"cylindrical2-duj"` → [`closed_form::cartesian_duj`] /
+//!   [`closed_form::cylindrical2_duj`] (Eq. 8, Eqs. 9–10);
+//! - an arm with a decoupled wrist (spherical, or DUJ with `L = 0`) →
+//!   [`closed_form::decoupled`];
+//! - an arm with the offset DUJ wrist → the iterative method ([`iterative::iterate`]), every
+//!   branch; a run that stalls, diverges or loses its branch is handed to the numeric solver
+//!   ([`numeric::solve`], damped least squares) seeded with the run's last iterate, and if no
+//!   run converges at all, to many-start numeric search;
+//! - no `[ik]` section → many-start numeric search ([`numeric::many_start`]).
+//!
+//! "All solutions" here means what these methods find: complete for the closed forms; for the
+//! iterative method the Table 1 count on typical poses, but not a proof of completeness (see
+//! ERRATA: near the first joint axis and the outer workspace boundary real solutions can be
+//! missed). Each [`Solution`] says which method found it.
+//!
+//! Poses are `T_base_last` (metres); joint vectors are in declaration order (radians /
+//! metres), revolute angles wrapped to `[-π, π)`.
+
+use nalgebra::Matrix4;
+
+use crate::ik::arm::ArmGeometry;
+use crate::ik::closed_form;
+use crate::ik::iterative::{self, BranchOutcome, BranchTrace, IterativeOptions};
+use crate::ik::numeric::{self, NumericOptions};
+use crate::ik::solutions::{self, DEDUPE_TOLERANCE};
+use crate::ik::structure::ik_structure;
+use crate::ik::types::{IkError, Solution, validate_pose};
+use crate::ik::wrist::{OffsetClass, WristGeometry};
+use crate::model::WholeSolver;
+use crate::robot::Kinematics;
+
+/// Which method [`solve_all`] uses for a robot.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Strategy {
+    /// A named whole-robot closed form.
+    WholeClosedForm(WholeSolver),
+    /// Regional arm + decoupled wrist in closed form.
+    Decoupled,
+    /// The paper's iterative method (offset wrist), with numeric fallback.
+    Iterative,
+    /// No `[ik]` structure: many-start numeric search.
+    Numeric,
+}
+
+/// The method [`solve_all`] uses for `robot`. Errors: [`IkError::Unsupported`] if the `[ik]`
+/// section names solvers the DH rows do not fit ([`crate::ik::structure::check_structure`]).
+pub fn strategy(robot: &dyn Kinematics) -> Result<Strategy, IkError> {
+    let Some(structure) = ik_structure(robot.model()).map_err(IkError::Unsupported)? else {
+        return Ok(Strategy::Numeric);
+    };
+    if let Some(whole) = structure.whole {
+        return Ok(Strategy::WholeClosedForm(whole));
+    }
+    let wrist = WristGeometry::from_robot(robot)?;
+    Ok(if closed_form::is_decoupled(&wrist) {
+        Strategy::Decoupled
+    } else {
+        Strategy::Iterative
+    })
+}
+
+/// Settings of the driver.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SolveOptions {
+    /// The iterative method's settings.
+    pub iterative: IterativeOptions,
+    /// The numeric solver's settings (fallback and robots without `[ik]`).
+    pub numeric: NumericOptions,
+    /// Hand failed iterative runs to the numeric solver (default true).
+    pub numeric_fallback: bool,
+    /// Starts of the many-start numeric search (robots without `[ik]`, or when no iterative
+    /// run converged), default 64.
+    pub numeric_starts: usize,
+    /// Seed of the many-start search's pseudo-random generator.
+    pub rng_seed: u64,
+    /// Solutions closer than this (largest wrapped joint difference, rad / m) are one.
+    pub dedupe_tolerance: f64,
+    /// A numeric result is kept only if FK closes to this, metres and radians.
+    pub accept_tolerance: f64,
+}
+
+impl Default for SolveOptions {
+    fn default() -> Self {
+        SolveOptions {
+            iterative: IterativeOptions::default(),
+            numeric: NumericOptions::default(),
+            numeric_fallback: true,
+            numeric_starts: 64,
+            rng_seed: 0x5eed,
+            dedupe_tolerance: DEDUPE_TOLERANCE,
+            accept_tolerance: 1e-9,
+        }
+    }
+}
+
+/// Every solution the robot's methods find for `pose` (see the module docs), deduplicated,
+/// sorted lexicographically by joint vector. With default [`SolveOptions`].
+///
+/// Errors: a bad pose (non-finite, not a rotation, not homogeneous); [`IkError::Unreachable`]
+/// if nothing was found (with the reason: arm out of reach, iteration failures...);
+/// [`IkError::Singular`] where a closed form hits a singularity.
+pub fn solve_all(robot: &dyn Kinematics, pose: &Matrix4<f64>) -> Result<Vec<Solution>, IkError> {
+    solve_all_with(robot, pose, &SolveOptions::default())
+}
+
+fn numeric_accept(s: &Solution, tol: f64) -> bool {
+    s.position_error <= tol && s.orientation_error <= tol
+}
+
+fn describe(traces: &[BranchTrace]) -> String {
+    let mut parts = Vec::new();
+    for t in traces {
+        let what = match &t.outcome {
+            BranchOutcome::Converged => "converged".to_string(),
+            BranchOutcome::Unreachable { iteration, .. } => {
+                format!("out of reach at iteration {iteration}")
+            }
+            BranchOutcome::Singular { iteration, .. } => {
+                format!("singular at iteration {iteration}")
+            }
+            BranchOutcome::Diverged => "diverged".into(),
+            BranchOutcome::Stagnated => "stagnated".into(),
+            BranchOutcome::IterationLimit => "iteration cap".into(),
+        };
+        let class = match t.class {
+            OffsetClass::Principal => "+",
+            OffsetClass::Reversed => "-",
+        };
+        parts.push(format!("branch {}{class}: {what}", t.branch));
+    }
+    parts.join(", ")
+}
+
+/// [`solve_all`] with explicit options.
+pub fn solve_all_with(
+    robot: &dyn Kinematics,
+    pose: &Matrix4<f64>,
+    opts: &SolveOptions,
+) -> Result<Vec<Solution>, IkError> {
+    validate_pose(pose)?;
+    let mut found = match strategy(robot)? {
+        Strategy::WholeClosedForm(WholeSolver::CartesianDuj) => {
+            closed_form::cartesian_duj(robot, pose)?
+        }
+        Strategy::WholeClosedForm(WholeSolver::Cylindrical2Duj) => {
+            closed_form::cylindrical2_duj(robot, pose)?
+        }
+        Strategy::Decoupled => closed_form::decoupled(robot, pose)?,
+        Strategy::Iterative => {
+            let res = iterative::iterate(robot, pose, &opts.iterative)?;
+            let mut out = res.solutions();
+            if opts.numeric_fallback {
+                for t in &res.traces {
+                    if t.outcome == BranchOutcome::Converged {
+                        continue;
+                    }
+                    if let Some(seed) = &t.last_joints
+                        && let Ok(s) = numeric::solve(robot, pose, seed, &opts.numeric)
+                        && numeric_accept(&s, opts.accept_tolerance)
+                    {
+                        out.push(s);
+                    }
+                }
+                if out.is_empty() {
+                    out = numeric::many_start(
+                        robot,
+                        pose,
+                        opts.numeric_starts,
+                        opts.rng_seed,
+                        &opts.numeric,
+                    )
+                    .into_iter()
+                    .filter(|s| numeric_accept(s, opts.accept_tolerance))
+                    .collect();
+                }
+            }
+            if out.is_empty() {
+                return Err(IkError::Unreachable {
+                    reason: format!(
+                        "no solution found by the iterative method ({}){}",
+                        describe(&res.traces),
+                        if opts.numeric_fallback {
+                            " nor by the numeric fallback"
+                        } else {
+                            ""
+                        }
+                    ),
+                });
+            }
+            out
+        }
+        Strategy::Numeric => {
+            let out: Vec<Solution> = numeric::many_start(
+                robot,
+                pose,
+                opts.numeric_starts,
+                opts.rng_seed,
+                &opts.numeric,
+            )
+            .into_iter()
+            .filter(|s| numeric_accept(s, opts.accept_tolerance))
+            .collect();
+            if out.is_empty() {
+                return Err(IkError::Unreachable {
+                    reason: format!(
+                        "numeric search from {} starts found no solution",
+                        opts.numeric_starts
+                    ),
+                });
+            }
+            out
+        }
+    };
+    found = solutions::dedupe(robot, found, opts.dedupe_tolerance);
+    solutions::sort_lexicographic(&mut found);
+    Ok(found)
+}
+
+/// The solution nearest to `seed` (Euclidean distance of wrapped joint differences,
+/// [`solutions::distance`]), with default options. See [`solve_nearest_with`].
+pub fn solve_nearest(
+    robot: &dyn Kinematics,
+    pose: &Matrix4<f64>,
+    seed: &[f64],
+) -> Result<Solution, IkError> {
+    solve_nearest_with(robot, pose, seed, &SolveOptions::default())
+}
+
+/// Below this distance (Euclidean, wrapped joint differences, rad / m) from the seed, a
+/// solution on the seed's own branch is returned by [`solve_nearest_with`] without computing
+/// the other branches.
+pub const NEAREST_SHORTCUT: f64 = 0.1;
+
+/// The solution nearest to `seed`.
+///
+/// For the iterative strategy the seed's own branch (arm branch and wrist offset class of
+/// the seed, [`solutions::branch_of`]) is run first; if it yields a solution within
+/// [`NEAREST_SHORTCUT`] of the seed, that one is returned and no other branch is computed
+/// (the trajectory case: the seed is the previous solution). Otherwise, and for the other
+/// strategies (closed forms are cheap), all solutions are computed and the nearest returned;
+/// if there are none, the numeric solver is tried from the seed itself.
+///
+/// Errors: a bad pose; a seed of the wrong length or with non-finite values
+/// ([`IkError::Joints`]); [`IkError::Unreachable`] if nothing was found.
+pub fn solve_nearest_with(
+    robot: &dyn Kinematics,
+    pose: &Matrix4<f64>,
+    seed: &[f64],
+    opts: &SolveOptions,
+) -> Result<Solution, IkError> {
+    validate_pose(pose)?;
+    robot.check_joints(seed)?;
+    if strategy(robot)? == Strategy::Iterative
+        && let Some(branch) = solutions::branch_of(robot, seed)
+    {
+        let arm = ArmGeometry::from_robot(robot)?;
+        let wrist = WristGeometry::from_robot(robot)?;
+        let class = wrist
+            .classes()
+            .get(branch.wrist / 2)
+            .copied()
+            .unwrap_or(OffsetClass::Principal);
+        let trace = iterative::run_branch(
+            robot,
+            &arm,
+            &wrist,
+            pose,
+            branch.arm,
+            class,
+            &opts.iterative,
+        );
+        if let Some(best) = solutions::nearest(robot, &trace.solutions, seed)
+            && solutions::distance(robot, &best.joints, seed) <= NEAREST_SHORTCUT
+        {
+            return Ok(best.clone());
+        }
+    }
+    match solve_all_with(robot, pose, opts) {
+        Ok(all) => solutions::nearest(robot, &all, seed)
+            .cloned()
+            .ok_or_else(|| IkError::Unreachable {
+                reason: "no solution".into(),
+            }),
+        Err(err @ (IkError::Unreachable { .. } | IkError::Singular(_))) => {
+            match numeric::solve(robot, pose, seed, &opts.numeric) {
+                Ok(s) if numeric_accept(&s, opts.accept_tolerance) => Ok(s),
+                _ => Err(err),
+            }
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// The paper's Fig. 4: the CPE of every branch run, per iteration, with the iteration as
+/// printed ([`IterativeOptions::paper`]: no Newton tail). Errors: a bad pose, or
+/// [`IkError::Unsupported`] for a robot without an `[ik]` arm/wrist split.
+pub fn converge(robot: &dyn Kinematics, pose: &Matrix4<f64>) -> Result<Vec<BranchTrace>, IkError> {
+    converge_with(robot, pose, &IterativeOptions::paper())
+}
+
+/// [`converge`] with explicit iterative options.
+pub fn converge_with(
+    robot: &dyn Kinematics,
+    pose: &Matrix4<f64>,
+    opts: &IterativeOptions,
+) -> Result<Vec<BranchTrace>, IkError> {
+    Ok(iterative::iterate(robot, pose, opts)?.traces)
+}

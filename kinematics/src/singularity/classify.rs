@@ -187,7 +187,11 @@ pub fn known_conditions(model: &RobotModel) -> Vec<Condition> {
 
 /// Axis line (point, unit direction) of revolute joint `joint` in the base frame: the z axis
 /// of the frame its first `theta` term rotates about.
-fn axis_of(model: &RobotModel, frames: &[Matrix4<f64>], joint: usize) -> Option<(Vector3<f64>, Vector3<f64>)> {
+fn axis_of(
+    model: &RobotModel,
+    frames: &[Matrix4<f64>],
+    joint: usize,
+) -> Option<(Vector3<f64>, Vector3<f64>)> {
     let row = model
         .rows
         .iter()

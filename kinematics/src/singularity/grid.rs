@@ -254,7 +254,10 @@ impl TryFrom<GridData> for Grid {
                 || !a.start.is_finite()
                 || !a.scale.is_finite()
             {
-                return Err(GridError::Inconsistent(format!("axis `{}` is malformed", a.name)));
+                return Err(GridError::Inconsistent(format!(
+                    "axis `{}` is malformed",
+                    a.name
+                )));
             }
         }
         Grid::assemble(d.robot, d.joint_names, d.fixed, d.axes)

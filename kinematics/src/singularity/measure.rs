@@ -319,7 +319,10 @@ mod tests {
         let s_mm = sigma_min(&mm_robot, &q, 1000.0).unwrap();
         assert!((s_m - s_mm).abs() < 1e-12 * s_m.max(1.0), "{s_m} {s_mm}");
         let w_m = manipulability(&m_robot, &q, 1.0).unwrap();
-        assert!((w_m - d_m.abs()).abs() < 1e-12, "manipulability = |det| for ℓ = 1 m");
+        assert!(
+            (w_m - d_m.abs()).abs() < 1e-12,
+            "manipulability = |det| for ℓ = 1 m"
+        );
         let w_mm = manipulability(&mm_robot, &q, 1000.0).unwrap();
         assert!((w_m - w_mm).abs() < 1e-12);
     }

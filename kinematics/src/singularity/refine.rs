@@ -304,7 +304,10 @@ pub fn bisect_sign_change<K: Kinematics + ?Sized>(
     let da = robot.det_unchecked(qa);
     let db = robot.det_unchecked(qb);
     if !((da > 0.0 && db < 0.0) || (da < 0.0 && db > 0.0)) {
-        return Err(RefineError::NoSignChange { det_a: da, det_b: db });
+        return Err(RefineError::NoSignChange {
+            det_a: da,
+            det_b: db,
+        });
     }
     let at = |t: f64, q: &mut [f64]| {
         for (k, x) in q.iter_mut().enumerate() {
@@ -364,7 +367,11 @@ pub fn minimize_sigma_min<K: Kinematics + ?Sized>(
     let mut buf = [0.0; 36];
     let signed = |q: &[f64], buf: &mut [f64; 36]| -> (f64, Svd) {
         let svd = svd_of(scaled_jacobian(robot, &scaling, q, buf));
-        let sign = if robot.det_unchecked(q) < 0.0 { -1.0 } else { 1.0 };
+        let sign = if robot.det_unchecked(q) < 0.0 {
+            -1.0
+        } else {
+            1.0
+        };
         (sign * svd.sigma_min, svd)
     };
     let mut q = q0.to_vec();
@@ -399,22 +406,38 @@ pub fn minimize_sigma_min<K: Kinematics + ?Sized>(
                 *x *= opts.max_step / len;
             }
         }
-        let mut alpha = 1.0;
-        let mut accepted = false;
-        while alpha > 1e-12 {
+        // Try the Newton step and its double (exact for a double root, e.g. det ∝ c6², where
+        // σ_min is quadratic and plain Newton only halves the distance), then backtrack.
+        let mut try_step = |alpha: f64, trial: &mut Vec<f64>| {
             trial.copy_from_slice(&q);
             for (n, &k) in free.iter().enumerate() {
                 trial[k] += alpha * step[n];
             }
-            let (s_new, svd_new) = signed(&trial, &mut buf);
+            signed(trial, &mut buf)
+        };
+        let mut best: Option<(f64, Svd, Vec<f64>)> = None;
+        for alpha in [1.0, 2.0] {
+            if alpha * len.min(opts.max_step) > 1.0001 * opts.max_step {
+                continue;
+            }
+            let (s_new, svd_new) = try_step(alpha, &mut trial);
+            if s_new.abs() < s.abs() && best.as_ref().is_none_or(|b| s_new.abs() < b.0.abs()) {
+                best = Some((s_new, svd_new, trial.clone()));
+            }
+        }
+        let mut alpha = 0.5;
+        while best.is_none() && alpha > 1e-12 {
+            let (s_new, svd_new) = try_step(alpha, &mut trial);
             if s_new.abs() < s.abs() {
-                q.copy_from_slice(&trial);
-                s = s_new;
-                svd = svd_new;
-                accepted = true;
-                break;
+                best = Some((s_new, svd_new, trial.clone()));
             }
             alpha *= 0.5;
+        }
+        let accepted = best.is_some();
+        if let Some((s_new, svd_new, q_new)) = best {
+            q = q_new;
+            s = s_new;
+            svd = svd_new;
         }
         converged = svd.sigma_min <= opts.tolerance * svd.sigma_max;
         if !accepted {

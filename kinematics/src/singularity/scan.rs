@@ -250,7 +250,9 @@ pub enum ScanError {
         value: u64,
     },
     /// Sign changes need `det J`, hence 6 joints.
-    #[error("robot `{robot}` has {dof} joints; sign changes of det need a 6x6 Jacobian (turn them off)")]
+    #[error(
+        "robot `{robot}` has {dof} joints; sign changes of det need a 6x6 Jacobian (turn them off)"
+    )]
     SignChangesNeedSquare {
         /// Robot name.
         robot: String,
@@ -380,7 +382,11 @@ impl<T> Smallest<T> {
     }
 
     fn into_sorted(self) -> Vec<T> {
-        self.heap.into_sorted_vec().into_iter().map(|e| e.item).collect()
+        self.heap
+            .into_sorted_vec()
+            .into_iter()
+            .map(|e| e.item)
+            .collect()
     }
 }
 
@@ -520,9 +526,9 @@ impl Acc {
             self.min = Some((k, v));
         }
         if let Some((k, v)) = other.max
-            && self.max.is_none_or(|(m, _)| {
-                k.value > m.value || (k.value == m.value && k.index < m.index)
-            })
+            && self
+                .max
+                .is_none_or(|(m, _)| k.value > m.value || (k.value == m.value && k.index < m.index))
         {
             self.max = Some((k, v));
         }
@@ -615,6 +621,19 @@ fn auto_chunk(halo: u64, slice: u64) -> u64 {
     c.clamp(1, 1 << 20)
 }
 
+/// The halo minimising the evaluations per chunk: a halo `h` costs `h` extra points, and each
+/// compared axis with a stride beyond it one extra evaluation per point.
+fn best_halo(strides: &[u64], chunk: u64, max_halo: u64) -> u64 {
+    let cost = |h: u64| {
+        let direct = strides.iter().filter(|s| **s > h).count() as u64;
+        h.saturating_add(chunk.saturating_mul(direct))
+    };
+    std::iter::once(0)
+        .chain(strides.iter().copied().filter(|s| *s <= max_halo))
+        .min_by_key(|h| (cost(*h), *h))
+        .unwrap_or(0)
+}
+
 /// One worker's reusable buffers and accumulator.
 struct Worker<'a, K: Kinematics + ?Sized> {
     robot: &'a K,
@@ -663,7 +682,8 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
         let axes = grid.axes();
         let strides = grid.strides();
         self.digits.clear();
-        self.digits.extend((0..axes.len()).map(|a| grid.digit(lo, a)));
+        self.digits
+            .extend((0..axes.len()).map(|a| grid.digit(lo, a)));
         for i in lo..hi {
             let k = (i - lo) as usize;
             self.acc.add_point(i, self.vals[k], threshold, bins);
@@ -764,19 +784,26 @@ pub fn scan<K: Kinematics + ?Sized>(
     };
     let range = opts.shard.map_or(0..grid.len(), |s| s.range(grid.len()));
     let pairs = opts.sign_changes;
-    let halo = if pairs {
+    // Strides of the axes whose neighbours are compared.
+    let strides: Vec<u64> = if pairs {
         grid.axes()
             .iter()
             .zip(grid.strides())
-            .filter(|(a, s)| a.count > 1 && **s <= opts.max_halo)
+            .filter(|(a, _)| a.count > 1)
             .map(|(_, s)| *s)
-            .max()
-            .unwrap_or(0)
+            .collect()
     } else {
-        0
+        Vec::new()
     };
+    let widest = strides
+        .iter()
+        .copied()
+        .filter(|s| *s <= opts.max_halo)
+        .max()
+        .unwrap_or(0);
     let slice = range.end - range.start;
-    let chunk = opts.chunk_len.unwrap_or_else(|| auto_chunk(halo, slice));
+    let chunk = opts.chunk_len.unwrap_or_else(|| auto_chunk(widest, slice));
+    let halo = best_halo(&strides, chunk, opts.max_halo);
     let n_chunks = slice.div_ceil(chunk);
     let bins = HistBins::new(&opts.histogram);
     let naxes = grid.axes().len();
@@ -902,7 +929,9 @@ impl ScanResult {
     }
 
     /// Merges any number of shard results (in any order).
-    pub fn merge_all(results: impl IntoIterator<Item = ScanResult>) -> Result<ScanResult, ScanError> {
+    pub fn merge_all(
+        results: impl IntoIterator<Item = ScanResult>,
+    ) -> Result<ScanResult, ScanError> {
         let mut it = results.into_iter();
         let mut acc = it.next().ok_or(ScanError::NothingToMerge)?;
         for r in it {
@@ -918,7 +947,8 @@ impl ScanResult {
 
     /// Reads a result written by [`ScanResult::to_json`], checking its internal consistency.
     pub fn from_json(text: &str) -> Result<ScanResult, ScanError> {
-        let r: ScanResult = serde_json::from_str(text).map_err(|e| ScanError::Json(e.to_string()))?;
+        let r: ScanResult =
+            serde_json::from_str(text).map_err(|e| ScanError::Json(e.to_string()))?;
         let naxes = r.setup.grid.axes().len();
         let covered: u64 = r.coverage.iter().map(|c| c[1].saturating_sub(c[0])).sum();
         if r.sign_changes_per_axis.len() != naxes
@@ -957,7 +987,7 @@ fn check_same_setup(a: &ScanSetup, b: &ScanSetup) -> Result<(), ScanError> {
 
 fn smallest_union<T>(a: Vec<T>, b: Vec<T>, cap: usize, key: fn(&T) -> Key) -> Vec<T> {
     let mut all: Vec<(Key, T)> = a.into_iter().chain(b).map(|x| (key(&x), x)).collect();
-    all.sort_by(|x, y| x.0.cmp(&y.0));
+    all.sort_by_key(|x| x.0);
     all.truncate(cap);
     all.into_iter().map(|(_, x)| x).collect()
 }
@@ -988,12 +1018,12 @@ mod tests {
             if d.abs() < argmin.0 {
                 argmin = (d.abs(), i);
             }
-            for a in 0..g.axes().len() {
+            for (a, count) in per_axis.iter_mut().enumerate() {
                 if let Some(j) = g.neighbor(i, a) {
                     let e = r.det(&g.point(j).unwrap()).unwrap();
                     if d * e < 0.0 {
                         signs += 1;
-                        per_axis[a] += 1;
+                        *count += 1;
                     }
                 }
             }
@@ -1016,7 +1046,12 @@ mod tests {
         assert!(signs > 0, "the grid must cross a singular surface");
         let cancel = AtomicBool::new(false);
         let mut reference: Option<ScanResult> = None;
-        for (chunk, halo) in [(None, 1 << 16), (Some(1), 1), (Some(7), 5), (Some(100), 1 << 16)] {
+        for (chunk, halo) in [
+            (None, 1 << 16),
+            (Some(1), 1),
+            (Some(7), 5),
+            (Some(100), 1 << 16),
+        ] {
             let opts = ScanOptions {
                 threshold: 1e-3,
                 chunk_len: chunk,
@@ -1054,7 +1089,10 @@ mod tests {
                 assert_eq!(r.det(&b.upper.q).unwrap(), b.upper.value);
             }
             if let Some(reference) = &reference {
-                assert_eq!(&res, reference, "chunking {chunk:?}/{halo} changed the result");
+                assert_eq!(
+                    &res, reference,
+                    "chunking {chunk:?}/{halo} changed the result"
+                );
             } else {
                 reference = Some(res);
             }

@@ -5,7 +5,15 @@
 //! Poses are `T_base_last` (homogeneous 4×4, metres); joint vectors are in declaration order
 //! (radians / metres).
 
+pub mod arm;
+pub mod complete;
+pub mod closed_form;
+pub mod iterative;
 pub mod numeric;
+pub mod solutions;
+pub mod solver;
+pub mod structure;
 mod types;
+pub mod wrist;
 
 pub use types::*;

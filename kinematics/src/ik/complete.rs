@@ -1,0 +1,1295 @@
+//! The complete solver: **every** real inverse-kinematics solution of a manipulator with the
+//! offset DUJ wrist, by reducing the 6-equation system to a small problem in the regional
+//! arm's variables and isolating all of its roots with a stated guarantee.
+//!
+//! # The reduction (ERRATA, "the offset vector needs no wrist angles")
+//! Let `{H}` be the DUJ wrist's last frame (the robot's last frame without its `[tool]`),
+//! `P` its commanded origin and `ŷ` its commanded y axis, both in frame 0 (the frame before the
+//! first DH row: the `[base]` transform is undone first). For every wrist configuration
+//! reaching the commanded orientation, the offset is `P − P_F = σ L n`, with
+//! `n = (ẑ_F + ŷ)/|ẑ_F + ŷ|` the bisector of the forearm's z axis and the hand's y axis and
+//! `σ = ±1` the offset class (`σ = sign(c5 c6)`). Write `τ = c5 c6 = σ |ẑ_F + ŷ| / 2`
+//! (`|τ| ≤ 1`, `τ = 0` is the wrist singularity) and `c = L/(2τ)`; then
+//!
+//! ```text
+//! P_F = P − c (ẑ_F + ŷ),        ẑ_F · ŷ = 2τ² − 1,
+//! ```
+//!
+//! and `ẑ_F`, `P_F` depend on the arm variables only. Per arm (reference variables of
+//! Tables A.2–A.6; `v = 2τ P − L ŷ`, i.e. `2τ (P − c ŷ)`, and `_h` the horizontal part):
+//! - **Cartesian, Cylindrical II** (`ẑ_F = ẑ_0` constant): `τ = σ|ẑ_0 + ŷ|/2`, two values, so
+//!   `P_F` is explicit: 2 arm solutions × 2 wrist solutions (closed form).
+//! - **Cylindrical I** (`ẑ_F = (cθ, sθ, 0)`, `P_F = r ẑ_F + h ẑ_0`): `v_h = (2τ r + L) ẑ_F`, so
+//!   `ẑ_F = s v_h/|v_h|` (`s = ±1`), `r = (s|v_h| − L)/(2τ)`, `h = P_z − c ŷ_z`, and the
+//!   remaining condition `ẑ_F·ŷ = 2τ² − 1` squared is the **degree-6 polynomial**
+//!   `(v_h·ŷ_h)² − (2τ² − 1)² |v_h|² = 0` in `τ`.
+//! - **Spherical** (`P_F = r ẑ_F`): `v = (2τ r + L) ẑ_F`, `ẑ_F = s v/|v|`, and
+//!   `(v·ŷ)² − (2τ² − 1)² |v|² = 0` is the ERRATA's degree-6 polynomial rewritten in
+//!   `τ = L/(2c)`; it always has the spurious double root `τ = 0` (`c = ∞`), divided out
+//!   exactly, which leaves a **quartic**: at most 4 values of `τ`, each giving the arm pair
+//!   `(θ, φ)`, `(θ + π, π − φ)` — at most 16 solutions.
+//! - **Articulated** (Table A.6 with shoulder offset `L1`): two unknowns `(θ1, ψ = θ2 + θ3)` and
+//!   `σ`. With `e = (c1, s1, 0)`, `e⊥ = (−s1, c1, 0)`, `ẑ_F = (c1 cψ, s1 cψ, sψ)`,
+//!   `N = |ẑ_F + ŷ|`, `W = P − σ L (ẑ_F + ŷ)/N` (the forearm origin):
+//!   `g1 = e⊥·W = e⊥·P − σL (e⊥·ŷ)/N` (W lies in the arm plane) and
+//!   `g2 = [(e·W − L1 − L3 cψ)² + (W_z − L3 sψ)² − L2²] / (2 L2)` (the elbow closes); then
+//!   `θ2 = atan2(W_z − L3 sψ, e·W − L1 − L3 cψ)`, `θ3 = ψ − θ2`.
+//!
+//! Every root gives the arm variables in closed form; the wrist comes from
+//! [`WristGeometry::solve_class`] (ERRATA robust DUJ inverse) for the offset class `σ`,
+//! and every candidate is polished by a few Newton steps on the full system and **verified by
+//! forward kinematics** ([`verify`], [`Method::Complete`]; kept if it closes to
+//! [`ACCEPT_TOLERANCE`]). Prismatic joint limits bound the domain (the cylindrical and
+//! spherical `r ≥ 0`, as Table 1 and the reference data assume); revolute limits are only
+//! reported (`within_limits`). Zero-offset DUJ robots and spherical wrists decouple exactly and
+//! are delegated to [`closed_form::decoupled`], which is then complete.
+//!
+//! # The guarantee, and its assumptions
+//! *Polynomial cases* (Cylindrical I, Spherical): all real roots in `τ ∈ [−1, 1]` are isolated
+//! by the derivative-recursion method: the critical points of `p` (roots of `p'`, found
+//! recursively the same way) split `[−1, 1]` into intervals on which `p` is monotone, so each
+//! holds at most one root, found by bisection to the last bit whenever the computed signs at
+//! its ends differ. A root of even multiplicity (a tangency, e.g. two solutions merging at the
+//! workspace boundary) makes no sign change; it is reported when `|p|` at the critical point is
+//! within 8× the a-priori Horner rounding bound. What can be missed: two distinct roots closer
+//! than the rounding resolution of `p` (about `1e-8` in `τ` near a double root), which are
+//! numerically one double root anyway.
+//!
+//! *Articulated*: the box `(θ1, ψ) ∈ [−π, π)² × {σ = ±1}` is subdivided with interval
+//! arithmetic (outward-rounded to the last bit; `sin`/`cos` enclosures widened by `1e-15`):
+//! a box is discarded when the interval enclosure of `g1` or `g2` excludes 0, or when the
+//! Krawczyk operator `K(X) = m − Y g(m) + (I − Y G'(X))(X − m)` misses the box; it is
+//! **certified to hold exactly one root** when `K(X)` lies in the interior of `X` (Krawczyk's
+//! theorem; `G'(X)` is the interval Jacobian from forward-mode differentiation); otherwise it
+//! is contracted to `K(X) ∩ X` or bisected. Every root in a certified box is found (Newton from
+//! the box centre, checked to stay in the box). Boxes that reach [`MIN_BOX_WIDTH`] undecided
+//! (only near roots where the Jacobian of `(g1, g2)` is singular: double roots at tangencies,
+//! which Krawczyk can never certify) are clustered and polished by Newton, and whatever
+//! verifies is returned; [`CompleteSolve::certified`] is `false` then. So: **if
+//! `certified` is true, the returned set is provably every real solution** (up to the
+//! exclusion below and floating-point evaluation of FK in the final check); if false, every
+//! simple root is still certified and only the near-double ones rest on Newton.
+//!
+//! *Exclusion common to all arms*: solutions with `|c5 c6| <` [`MIN_C5C6`] are not sought.
+//! They sit within `acos(1 − 1e-6)`-ish of the wrist singularity (θ5 or θ6 within about
+//! 0.00006° of ±90°, far outside any DUJ wrist's range), where θ4 is undefined and solutions
+//! come in continua. Arm singular continua (a forearm origin exactly on the first joint axis,
+//! where θ or θ1 is free) are likewise skipped and counted in
+//! [`CompleteSolve::singular_skipped`].
+//!
+//! # When the fast path suffices
+//! [`fast_path_certificate`] is a cheap sufficient condition under which the iterative method
+//! (in its bisector form, one run per arm branch and offset class from the zero-offset guess)
+//! provably finds every solution: the forearm origin of every solution lies on the sphere of
+//! radius `L` around `P`; if, on the ball of radius `L` around `P`, every arm branch is either
+//! regular (the closed-form arm inverse is smooth) or unreachable, and the fixed-point map
+//! `W ↦ P − σ L n(ẑ_F(arm_b(W)))` has a Lipschitz bound `κ < 1` there, then each regular
+//! (branch, σ) has exactly one solution and the iteration converges to it (Banach). The
+//! certificate then states the exact solution count. See [`FastPathCertificate`].
+
+use nalgebra::{Matrix2, Matrix4, Vector2, Vector3};
+
+use crate::ik::closed_form;
+use crate::ik::numeric::{self, NumericOptions, insert_distinct};
+use crate::ik::structure::{ArmLengths, IkStructure, WristStructure, ik_structure};
+use crate::ik::types::{IkError, Method, Solution, rotation, translation, validate_pose, verify};
+use crate::ik::wrist::{OffsetClass, WristGeometry};
+use crate::model::{ArmSolver, FixedTransform, JointKind};
+use crate::robot::Kinematics;
+
+/// A solution is returned only if forward kinematics closes to this, metres and radians.
+pub const ACCEPT_TOLERANCE: f64 = 1e-9;
+
+/// Solutions with `|c5 c6|` below this (the wrist singularity's neighbourhood) are not sought.
+pub const MIN_C5C6: f64 = 1e-6;
+
+/// Width (radians) below which an undecided box of the articulated subdivision is no longer
+/// split but handed to Newton (see the module docs).
+pub const MIN_BOX_WIDTH: f64 = 1e-9;
+
+/// Cap on boxes per offset class of the articulated subdivision; hitting it makes the result
+/// uncertified (it has never been reached on the paper's robots).
+pub const MAX_BOXES: usize = 200_000;
+
+/// How the complete solver reduced the problem.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Reduction {
+    /// Zero offset or spherical wrist: the decoupled closed form, complete by itself.
+    Decoupled,
+    /// Cartesian / Cylindrical II: `τ` takes two explicit values.
+    Explicit,
+    /// Cylindrical I (degree 6) / Spherical (degree 4 after removing the spurious `τ²`):
+    /// all real roots of a polynomial in `τ = c5 c6`.
+    Polynomial {
+        /// Degree of the polynomial whose real roots were isolated.
+        degree: usize,
+    },
+    /// Articulated: interval subdivision + Krawczyk on `(θ1, θ2 + θ3)` for each offset class.
+    Subdivision,
+}
+
+/// The complete solver's answer with its bookkeeping.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CompleteSolve {
+    /// Every verified solution (method [`Method::Complete`], or [`Method::ClosedForm`] on the
+    /// decoupled path), distinct to [`numeric::DEDUPE_TOLERANCE`], sorted lexicographically.
+    pub solutions: Vec<Solution>,
+    /// How the problem was reduced.
+    pub reduction: Reduction,
+    /// Whether the root isolation is a proof (see the module docs): no undecided boxes, no
+    /// cap hit. Always true for the decoupled, explicit and polynomial reductions.
+    pub certified: bool,
+    /// Roots of the reduced problem (before the prismatic-limit filter and FK verification).
+    pub reduced_roots: usize,
+    /// Roots found in certified (Krawczyk) boxes (articulated only).
+    pub certified_roots: usize,
+    /// Undecided minimal boxes handed to Newton (articulated only).
+    pub unresolved_boxes: usize,
+    /// Boxes processed (articulated only).
+    pub boxes: usize,
+    /// Candidates skipped at an arm or wrist singularity (continua, see the module docs).
+    pub singular_skipped: usize,
+}
+
+// ---------------------------------------------------------------------------------------
+// Interval arithmetic and forward-mode differentiation.
+// ---------------------------------------------------------------------------------------
+
+/// A closed interval `[lo, hi]`, outward-rounded after every operation.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Iv {
+    lo: f64,
+    hi: f64,
+}
+
+const ENTIRE: Iv = Iv {
+    lo: f64::NEG_INFINITY,
+    hi: f64::INFINITY,
+};
+
+impl Iv {
+    fn new(lo: f64, hi: f64) -> Iv {
+        Iv { lo, hi }
+    }
+    fn point(x: f64) -> Iv {
+        Iv { lo: x, hi: x }
+    }
+    /// Rounds a computed `[lo, hi]` outward by one ulp (IEEE `+ − × ÷ sqrt` are correctly
+    /// rounded, so this encloses the exact result).
+    fn out(lo: f64, hi: f64) -> Iv {
+        if lo.is_nan() || hi.is_nan() {
+            ENTIRE
+        } else {
+            Iv {
+                lo: lo.next_down(),
+                hi: hi.next_up(),
+            }
+        }
+    }
+    fn mid(self) -> f64 {
+        0.5 * self.lo + 0.5 * self.hi
+    }
+    fn width(self) -> f64 {
+        self.hi - self.lo
+    }
+    fn contains_zero(self) -> bool {
+        self.lo <= 0.0 && self.hi >= 0.0
+    }
+    fn intersect(self, o: Iv) -> Option<Iv> {
+        let lo = self.lo.max(o.lo);
+        let hi = self.hi.min(o.hi);
+        (lo <= hi).then_some(Iv { lo, hi })
+    }
+    fn strictly_inside(self, o: Iv) -> bool {
+        self.lo > o.lo && self.hi < o.hi
+    }
+    fn is_finite(self) -> bool {
+        self.lo.is_finite() && self.hi.is_finite()
+    }
+}
+
+/// `sin` over `[lo, hi]`, or `cos` if `cosine`: end values plus the extrema inside, widened
+/// by `1e-15` (libm's error is below one ulp ≤ 1.2e-16 on `[−1, 1]`).
+fn trig_enclosure(x: Iv, cosine: bool) -> Iv {
+    use std::f64::consts::{FRAC_PI_2, PI, TAU};
+    if !x.is_finite() || x.width() >= TAU {
+        return Iv::new(-1.0, 1.0);
+    }
+    let f = |t: f64| if cosine { t.cos() } else { t.sin() };
+    let (a, b) = (f(x.lo), f(x.hi));
+    let (mut lo, mut hi) = (a.min(b), a.max(b));
+    // Positions of the maximum and minimum modulo 2π.
+    let (max_at, min_at) = if cosine {
+        (0.0, PI)
+    } else {
+        (FRAC_PI_2, -FRAC_PI_2)
+    };
+    let hits = |c: f64| {
+        let k = ((x.lo - c) / TAU - 1e-9).ceil();
+        c + k * TAU <= x.hi + 1e-9
+    };
+    if hits(max_at) {
+        hi = 1.0;
+    }
+    if hits(min_at) {
+        lo = -1.0;
+    }
+    Iv::new((lo - 1e-15).max(-1.0), (hi + 1e-15).min(1.0))
+}
+
+/// The arithmetic the reduced residuals are written in: `f64`, intervals, and forward-mode
+/// duals over either.
+trait Num: Copy {
+    fn cst(x: f64) -> Self;
+    fn add(self, o: Self) -> Self;
+    fn sub(self, o: Self) -> Self;
+    fn mul(self, o: Self) -> Self;
+    fn div(self, o: Self) -> Self;
+    fn sqr(self) -> Self;
+    fn sqrt(self) -> Self;
+    fn sin(self) -> Self;
+    fn cos(self) -> Self;
+    fn neg(self) -> Self {
+        Self::cst(0.0).sub(self)
+    }
+    fn scale(self, k: f64) -> Self {
+        self.mul(Self::cst(k))
+    }
+    fn add_c(self, k: f64) -> Self {
+        self.add(Self::cst(k))
+    }
+}
+
+impl Num for f64 {
+    fn cst(x: f64) -> Self {
+        x
+    }
+    fn add(self, o: Self) -> Self {
+        self + o
+    }
+    fn sub(self, o: Self) -> Self {
+        self - o
+    }
+    fn mul(self, o: Self) -> Self {
+        self * o
+    }
+    fn div(self, o: Self) -> Self {
+        self / o
+    }
+    fn sqr(self) -> Self {
+        self * self
+    }
+    fn sqrt(self) -> Self {
+        self.max(0.0).sqrt()
+    }
+    fn sin(self) -> Self {
+        f64::sin(self)
+    }
+    fn cos(self) -> Self {
+        f64::cos(self)
+    }
+    fn neg(self) -> Self {
+        -self
+    }
+}
+
+impl Num for Iv {
+    fn cst(x: f64) -> Self {
+        Iv::point(x)
+    }
+    fn add(self, o: Self) -> Self {
+        Iv::out(self.lo + o.lo, self.hi + o.hi)
+    }
+    fn sub(self, o: Self) -> Self {
+        Iv::out(self.lo - o.hi, self.hi - o.lo)
+    }
+    fn mul(self, o: Self) -> Self {
+        let p = [
+            self.lo * o.lo,
+            self.lo * o.hi,
+            self.hi * o.lo,
+            self.hi * o.hi,
+        ];
+        if p.iter().any(|x| x.is_nan()) {
+            return ENTIRE;
+        }
+        let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Iv::out(lo, hi)
+    }
+    fn div(self, o: Self) -> Self {
+        if o.contains_zero() {
+            return ENTIRE;
+        }
+        let p = [
+            self.lo / o.lo,
+            self.lo / o.hi,
+            self.hi / o.lo,
+            self.hi / o.hi,
+        ];
+        if p.iter().any(|x| x.is_nan()) {
+            return ENTIRE;
+        }
+        let lo = p.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = p.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        Iv::out(lo, hi)
+    }
+    fn sqr(self) -> Self {
+        let (a, b) = (self.lo * self.lo, self.hi * self.hi);
+        if self.contains_zero() {
+            Iv::new(0.0, a.max(b).next_up())
+        } else {
+            Iv::out(a.min(b), a.max(b))
+                .intersect(Iv::new(0.0, f64::INFINITY))
+                .unwrap_or(ENTIRE)
+        }
+    }
+    fn sqrt(self) -> Self {
+        // Only used on quantities that are mathematically >= 0.
+        let lo = if self.lo > 0.0 {
+            self.lo.sqrt().next_down().max(0.0)
+        } else {
+            0.0
+        };
+        let hi = self.hi.max(0.0).sqrt().next_up();
+        Iv::new(lo, hi)
+    }
+    fn sin(self) -> Self {
+        trig_enclosure(self, false)
+    }
+    fn cos(self) -> Self {
+        trig_enclosure(self, true)
+    }
+    fn neg(self) -> Self {
+        Iv::new(-self.hi, -self.lo)
+    }
+}
+
+/// A value and its gradient with respect to two variables.
+#[derive(Clone, Copy, Debug)]
+struct Dual<T> {
+    v: T,
+    d: [T; 2],
+}
+
+impl<T: Num> Dual<T> {
+    fn var(v: T, k: usize) -> Self {
+        let mut d = [T::cst(0.0); 2];
+        d[k] = T::cst(1.0);
+        Dual { v, d }
+    }
+}
+
+impl<T: Num> Num for Dual<T> {
+    fn cst(x: f64) -> Self {
+        Dual {
+            v: T::cst(x),
+            d: [T::cst(0.0); 2],
+        }
+    }
+    fn add(self, o: Self) -> Self {
+        Dual {
+            v: self.v.add(o.v),
+            d: [self.d[0].add(o.d[0]), self.d[1].add(o.d[1])],
+        }
+    }
+    fn sub(self, o: Self) -> Self {
+        Dual {
+            v: self.v.sub(o.v),
+            d: [self.d[0].sub(o.d[0]), self.d[1].sub(o.d[1])],
+        }
+    }
+    fn mul(self, o: Self) -> Self {
+        Dual {
+            v: self.v.mul(o.v),
+            d: [
+                self.d[0].mul(o.v).add(self.v.mul(o.d[0])),
+                self.d[1].mul(o.v).add(self.v.mul(o.d[1])),
+            ],
+        }
+    }
+    fn div(self, o: Self) -> Self {
+        let v = self.v.div(o.v);
+        // (a/b)' = (a' − (a/b) b') / b
+        Dual {
+            v,
+            d: [
+                self.d[0].sub(v.mul(o.d[0])).div(o.v),
+                self.d[1].sub(v.mul(o.d[1])).div(o.v),
+            ],
+        }
+    }
+    fn sqr(self) -> Self {
+        let two_v = self.v.scale(2.0);
+        Dual {
+            v: self.v.sqr(),
+            d: [two_v.mul(self.d[0]), two_v.mul(self.d[1])],
+        }
+    }
+    fn sqrt(self) -> Self {
+        let v = self.v.sqrt();
+        let two_v = v.scale(2.0);
+        Dual {
+            v,
+            d: [self.d[0].div(two_v), self.d[1].div(two_v)],
+        }
+    }
+    fn sin(self) -> Self {
+        let c = self.v.cos();
+        Dual {
+            v: self.v.sin(),
+            d: [self.d[0].mul(c), self.d[1].mul(c)],
+        }
+    }
+    fn cos(self) -> Self {
+        let s = self.v.sin().neg();
+        Dual {
+            v: self.v.cos(),
+            d: [self.d[0].mul(s), self.d[1].mul(s)],
+        }
+    }
+    fn scale(self, k: f64) -> Self {
+        Dual {
+            v: self.v.scale(k),
+            d: [self.d[0].scale(k), self.d[1].scale(k)],
+        }
+    }
+    fn add_c(self, k: f64) -> Self {
+        Dual {
+            v: self.v.add_c(k),
+            d: self.d,
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------
+// Univariate polynomials (coefficients in ascending order).
+// ---------------------------------------------------------------------------------------
+
+fn poly_mul(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let mut out = vec![0.0; a.len() + b.len() - 1];
+    for (i, x) in a.iter().enumerate() {
+        for (j, y) in b.iter().enumerate() {
+            out[i + j] += x * y;
+        }
+    }
+    out
+}
+
+fn poly_sub(a: &[f64], b: &[f64]) -> Vec<f64> {
+    let n = a.len().max(b.len());
+    (0..n)
+        .map(|i| a.get(i).copied().unwrap_or(0.0) - b.get(i).copied().unwrap_or(0.0))
+        .collect()
+}
+
+/// `p(x)` by Horner, with the a-priori rounding bound `γ_{2n} Σ |a_i| |x|^i`.
+fn poly_eval(p: &[f64], x: f64) -> (f64, f64) {
+    let mut v = 0.0;
+    let mut m = 0.0;
+    for c in p.iter().rev() {
+        v = v * x + c;
+        m = m * x.abs() + c.abs();
+    }
+    let u = f64::EPSILON / 2.0;
+    let k = 2.0 * p.len() as f64;
+    (v, m * k * u / (1.0 - k * u))
+}
+
+fn poly_deriv(p: &[f64]) -> Vec<f64> {
+    p.iter()
+        .enumerate()
+        .skip(1)
+        .map(|(i, c)| c * i as f64)
+        .collect()
+}
+
+/// Every real root of `p` in `[lo, hi]`, ascending (see the module docs for the guarantee):
+/// sign changes on the monotone pieces between critical points, bisected to the last bit,
+/// plus critical points where `|p|` is within 8× its rounding bound (even-multiplicity roots).
+fn real_roots(p: &[f64], lo: f64, hi: f64) -> Vec<f64> {
+    let mut p = p.to_vec();
+    while p.len() > 1 && *p.last().unwrap_or(&1.0) == 0.0 {
+        p.pop();
+    }
+    let mut roots = Vec::new();
+    match p.len() {
+        0 | 1 => return roots,
+        2 => {
+            let r = -p[0] / p[1];
+            if r >= lo && r <= hi {
+                roots.push(r);
+            }
+            return roots;
+        }
+        _ => {}
+    }
+    let crit = real_roots(&poly_deriv(&p), lo, hi);
+    let mut pts = Vec::with_capacity(crit.len() + 2);
+    pts.push(lo);
+    pts.extend(crit.iter().copied().filter(|&c| c > lo && c < hi));
+    pts.push(hi);
+    for w in pts.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let fa = poly_eval(&p, a).0;
+        let fb = poly_eval(&p, b).0;
+        if fa == 0.0 {
+            roots.push(a);
+            continue;
+        }
+        if fa.signum() == fb.signum() || fb == 0.0 {
+            continue;
+        }
+        // Bisection to adjacent floats.
+        let (mut x0, mut x1, mut f0) = (a, b, fa);
+        for _ in 0..200 {
+            let m = 0.5 * (x0 + x1);
+            if m <= x0 || m >= x1 {
+                break;
+            }
+            let fm = poly_eval(&p, m).0;
+            if fm == 0.0 {
+                x0 = m;
+                x1 = m;
+                break;
+            }
+            if fm.signum() == f0.signum() {
+                x0 = m;
+                f0 = fm;
+            } else {
+                x1 = m;
+            }
+        }
+        roots.push(0.5 * (x0 + x1));
+    }
+    if poly_eval(&p, hi).0 == 0.0 {
+        roots.push(hi);
+    }
+    for &c in &crit {
+        let (v, bound) = poly_eval(&p, c);
+        if v.abs() <= 8.0 * bound {
+            roots.push(c);
+        }
+    }
+    roots.sort_by(f64::total_cmp);
+    roots.dedup_by(|a, b| (*a - *b).abs() <= 1e-14 * (1.0 + a.abs()));
+    roots
+}
+
+// ---------------------------------------------------------------------------------------
+// Robot set-up.
+// ---------------------------------------------------------------------------------------
+
+fn fixed(t: &FixedTransform) -> Matrix4<f64> {
+    let r = &t.rotation;
+    let p = &t.translation;
+    Matrix4::new(
+        r[0][0], r[0][1], r[0][2], p[0], r[1][0], r[1][1], r[1][2], p[1], r[2][0], r[2][1],
+        r[2][2], p[2], 0.0, 0.0, 0.0, 1.0,
+    )
+}
+
+fn inverse_rigid(t: &Matrix4<f64>) -> Matrix4<f64> {
+    let r = rotation(t).transpose();
+    let p = -(r * translation(t));
+    let mut out = Matrix4::identity();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+    out.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
+    out
+}
+
+/// The forearm z axis and origin in frame 0 for reference-table variables `x` (see the module
+/// docs); `None` for arms the reduction does not cover (PUMA).
+fn forearm_reference(
+    solver: ArmSolver,
+    lengths: ArmLengths,
+    x: &[f64; 3],
+) -> Option<(Vector3<f64>, Vector3<f64>)> {
+    let ez = Vector3::z();
+    Some(match (solver, lengths) {
+        (ArmSolver::Cartesian, _) => (ez, Vector3::new(x[0], x[1], x[2])),
+        (ArmSolver::Cylindrical1, _) => {
+            let (s, c) = x[1].sin_cos();
+            (
+                Vector3::new(c, s, 0.0),
+                Vector3::new(x[2] * c, x[2] * s, x[0]),
+            )
+        }
+        (ArmSolver::Cylindrical2, _) => {
+            let (s, c) = x[1].sin_cos();
+            (ez, Vector3::new(x[2] * c, x[2] * s, x[0]))
+        }
+        (ArmSolver::Spherical, _) => {
+            let (st, ct) = x[0].sin_cos();
+            let (sp, cp) = x[1].sin_cos();
+            let z = Vector3::new(ct * cp, st * cp, sp);
+            (z, z * x[2])
+        }
+        (ArmSolver::Articulated, ArmLengths::Articulated { l1, l2, l3 }) => {
+            let (s1, c1) = x[0].sin_cos();
+            let (s2, c2) = x[1].sin_cos();
+            let (sp, cp) = (x[1] + x[2]).sin_cos();
+            let reach = l1 + l2 * c2 + l3 * cp;
+            (
+                Vector3::new(c1 * cp, s1 * cp, sp),
+                Vector3::new(c1 * reach, s1 * reach, l2 * s2 + l3 * sp),
+            )
+        }
+        _ => return None,
+    })
+}
+
+/// Everything the reduced solvers need about one robot and one target.
+struct Setup<'a> {
+    robot: &'a dyn Kinematics,
+    structure: IkStructure,
+    wrist: WristGeometry,
+    /// Wrist offset `L`, metres.
+    l: f64,
+    /// `{H}` origin and y axis in frame 0.
+    p: Vector3<f64>,
+    y: Vector3<f64>,
+    /// The commanded pose (robot base frame, last frame).
+    target: Matrix4<f64>,
+}
+
+impl<'a> Setup<'a> {
+    fn new(robot: &'a dyn Kinematics, target: &Matrix4<f64>) -> Result<Self, IkError> {
+        let model = robot.model();
+        let structure = ik_structure(model)
+            .map_err(IkError::Unsupported)?
+            .ok_or_else(|| {
+                IkError::Unsupported(format!(
+                    "robot `{}` has no [ik] section: the complete solver needs an arm/wrist split (use ik::numeric::many_start)",
+                    model.name
+                ))
+            })?;
+        let l = match structure.wrist {
+            WristStructure::Duj { offset, .. } => offset,
+            WristStructure::Spherical { .. } => 0.0,
+        };
+        let wrist = WristGeometry::from_robot(robot)?;
+        // {H} = last · tool⁻¹, then into frame 0.
+        let mut t_h = *target;
+        if let Some(tool) = &model.tool {
+            t_h *= inverse_rigid(&fixed(tool));
+        }
+        if let Some(base) = &model.base {
+            t_h = inverse_rigid(&fixed(base)) * t_h;
+        }
+        let p = translation(&t_h);
+        let y = Vector3::new(t_h[(0, 1)], t_h[(1, 1)], t_h[(2, 1)]);
+        Ok(Setup {
+            robot,
+            structure,
+            wrist,
+            l,
+            p,
+            y,
+            target: *target,
+        })
+    }
+
+    /// Cross-checks the reference forearm geometry against the robot's own forearm chain at
+    /// two configurations (a cheap guard against a mis-declared `[ik]` section).
+    fn check_forearm(&self) -> Result<(), IkError> {
+        let arm = &self.structure.arm;
+        let model = self.robot.model();
+        let base_inv = model.base.as_ref().map(|b| inverse_rigid(&fixed(b)));
+        for sample in [[0.31, -0.73, 0.52], [-1.9, 2.3, 0.87]] {
+            let mut q = vec![0.0; self.robot.dof()];
+            let mut x = [0.0; 3];
+            for k in 0..3 {
+                x[k] = sample[k];
+                q[arm.joints[k]] = x[k] - arm.offsets[k];
+            }
+            let Some((z, p)) = forearm_reference(arm.solver, arm.lengths, &x) else {
+                return Err(IkError::Unsupported(format!(
+                    "complete solver: no reduction for the {:?} arm",
+                    arm.solver
+                )));
+            };
+            let mut t = self
+                .robot
+                .forearm_unchecked(&q)
+                .ok_or_else(|| IkError::Unsupported("no forearm chain".into()))?;
+            if let Some(b) = &base_inv {
+                t = b * t;
+            }
+            let z_chain = Vector3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]);
+            let err = (z_chain - z).norm() + (translation(&t) - p).norm();
+            if !(err < 1e-9) {
+                return Err(IkError::Unsupported(format!(
+                    "complete solver: robot `{}`'s forearm chain does not match the {:?} reference geometry (error {err:.3e})",
+                    model.name, arm.solver
+                )));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One root of the reduced problem: reference arm variables and the offset class.
+#[derive(Clone, Copy, Debug)]
+struct Candidate {
+    x: [f64; 3],
+    sigma: f64,
+}
+
+/// Turns reduced roots into verified solutions.
+fn finish(
+    setup: &Setup<'_>,
+    candidates: &[Candidate],
+    stats: &mut CompleteSolve,
+) -> Result<(), IkError> {
+    let robot = setup.robot;
+    let model = robot.model();
+    let arm = &setup.structure.arm;
+    let polish = NumericOptions {
+        max_iterations: 6,
+        position_tolerance: 1e-13,
+        orientation_tolerance: 1e-13,
+        respect_limits: false,
+        ..NumericOptions::default()
+    };
+    let r_target = rotation(&setup.target);
+    for c in candidates {
+        let mut q = vec![0.0; robot.dof()];
+        let mut in_limits = true;
+        for k in 0..3 {
+            let j = arm.joints[k];
+            let mut v = c.x[k] - arm.offsets[k];
+            let joint = &model.joints[j];
+            if joint.kind == JointKind::Revolute {
+                v = crate::ik::types::wrap_angle(v);
+            } else if let Some(l) = joint.limits {
+                if v < l.min - 1e-12 || v > l.max + 1e-12 {
+                    in_limits = false;
+                }
+            }
+            q[j] = v;
+        }
+        if !in_limits || !q.iter().all(|v| v.is_finite()) {
+            continue;
+        }
+        let Some(t_f) = robot.forearm_unchecked(&q) else {
+            return Err(IkError::Unsupported("no forearm chain".into()));
+        };
+        let f_r_last = rotation(&t_f).transpose() * r_target;
+        let class = if c.sigma > 0.0 {
+            OffsetClass::Principal
+        } else {
+            OffsetClass::Reversed
+        };
+        let wrist = match setup.wrist.solve_class(&f_r_last, class) {
+            Ok(w) => w,
+            Err(IkError::Singular(_)) => {
+                stats.singular_skipped += 1;
+                continue;
+            }
+            Err(e) => return Err(e),
+        };
+        for w in wrist {
+            setup.wrist.scatter(&w.angles, &mut q);
+            let mut s = verify(robot, &setup.target, q.clone(), 0, Method::Complete);
+            if s.position_error > 1e-13 || s.orientation_error > 1e-13 {
+                if let Ok(p) = numeric::solve(robot, &setup.target, &q, &polish) {
+                    let better = p.position_error + p.orientation_error
+                        < s.position_error + s.orientation_error;
+                    if better && numeric::joint_distance(robot, &p.joints, &s.joints) < 1e-6 {
+                        s = verify(
+                            robot,
+                            &setup.target,
+                            p.joints,
+                            p.iterations,
+                            Method::Complete,
+                        );
+                    }
+                }
+            }
+            if s.position_error <= ACCEPT_TOLERANCE && s.orientation_error <= ACCEPT_TOLERANCE {
+                insert_distinct(robot, &mut stats.solutions, s, numeric::DEDUPE_TOLERANCE);
+            }
+        }
+    }
+    Ok(())
+}
+
+// ---------------------------------------------------------------------------------------
+// Reduced solvers.
+// ---------------------------------------------------------------------------------------
+
+/// Cartesian and Cylindrical II: `ẑ_F = ẑ_0`, so `τ = σ|ẑ_0 + ŷ|/2` is explicit.
+fn explicit(setup: &Setup<'_>, stats: &mut CompleteSolve) -> Vec<Candidate> {
+    let mut out = Vec::new();
+    let b = Vector3::z() + setup.y;
+    let nb = b.norm();
+    if nb < 2.0 * MIN_C5C6 {
+        stats.singular_skipped += 2;
+        return out;
+    }
+    for sigma in [1.0, -1.0] {
+        let w = setup.p - b * (sigma * setup.l / nb);
+        stats.reduced_roots += 1;
+        let x = match setup.structure.arm.solver {
+            ArmSolver::Cartesian => [w.x, w.y, w.z],
+            _ => {
+                let r = w.x.hypot(w.y);
+                if r < 1e-12 {
+                    stats.singular_skipped += 1;
+                    continue;
+                }
+                [w.z, w.y.atan2(w.x), r]
+            }
+        };
+        out.push(Candidate { x, sigma });
+    }
+    out
+}
+
+/// Cylindrical I and spherical: the polynomial in `τ` (see the module docs).
+fn polynomial(setup: &Setup<'_>, stats: &mut CompleteSolve) -> (Vec<Candidate>, usize) {
+    let (p, y, l) = (setup.p, setup.y, setup.l);
+    let spherical = setup.structure.arm.solver == ArmSolver::Spherical;
+    // v(τ) = 2τ P' − L y' with P', y' the full vectors (spherical) or horizontal parts.
+    let (pp, yy) = if spherical {
+        (p, y)
+    } else {
+        (Vector3::new(p.x, p.y, 0.0), Vector3::new(y.x, y.y, 0.0))
+    };
+    let (a, b, d) = (pp.dot(&yy), yy.norm_squared(), pp.norm_squared());
+    // v·y' = 2aτ − L b ; |v|² = 4dτ² − 4Laτ + L²b ; (2τ² − 1)².
+    let vy = [-l * b, 2.0 * a];
+    let vv = [l * l * b, -4.0 * l * a, 4.0 * d];
+    let q2 = [1.0, 0.0, -4.0, 0.0, 4.0];
+    let mut poly = poly_sub(&poly_mul(&vy, &vy), &poly_mul(&q2, &vv));
+    if spherical {
+        // τ = 0 is a double root (c = ∞): the two lowest coefficients vanish identically
+        // (and exactly in floating point: L²b − L²b with b = 1, −4La − (−4La)).
+        poly.drain(0..2);
+    }
+    let degree = poly.len() - 1;
+    let mut out = Vec::new();
+    for tau in real_roots(&poly, -1.0, 1.0) {
+        if tau.abs() < MIN_C5C6 {
+            continue;
+        }
+        stats.reduced_roots += 1;
+        let v = pp * (2.0 * tau) - yy * l;
+        let nv = v.norm();
+        if nv < 1e-14 {
+            stats.singular_skipped += 1;
+            continue;
+        }
+        let target = 2.0 * tau * tau - 1.0;
+        for s in [1.0, -1.0] {
+            // Keep the sign that solves the unsquared equation ẑ_F·ŷ = 2τ² − 1.
+            let z = v * (s / nv);
+            if (z.dot(&y) - target).abs() > 1e-7 {
+                continue;
+            }
+            let r = (s * nv - l) / (2.0 * tau);
+            let c = l / (2.0 * tau);
+            if spherical {
+                let zh = z.x.hypot(z.y);
+                if zh < 1e-12 {
+                    stats.singular_skipped += 1;
+                    continue;
+                }
+                let theta = z.y.atan2(z.x);
+                let phi = z.z.atan2(zh);
+                out.push(Candidate {
+                    x: [theta, phi, r],
+                    sigma: tau.signum(),
+                });
+                out.push(Candidate {
+                    x: [theta + std::f64::consts::PI, std::f64::consts::PI - phi, r],
+                    sigma: tau.signum(),
+                });
+            } else {
+                let h = p.z - c * y.z;
+                out.push(Candidate {
+                    x: [h, z.y.atan2(z.x), r],
+                    sigma: tau.signum(),
+                });
+            }
+        }
+    }
+    (out, degree)
+}
+
+/// Parameters of the articulated residual.
+struct Art {
+    p: [f64; 3],
+    y: [f64; 3],
+    /// `σ L`.
+    sl: f64,
+    l1: f64,
+    l2: f64,
+    l3: f64,
+}
+
+impl Art {
+    /// `(g1, g2)` and `N = |ẑ_F + ŷ|` at `(θ1, ψ)` (see the module docs).
+    fn residual<T: Num>(&self, t1: T, psi: T) -> ([T; 2], T) {
+        let [px, py, pz] = self.p;
+        let [yx, yy, yz] = self.y;
+        let (c1, s1) = (t1.cos(), t1.sin());
+        let (cp, sp) = (psi.cos(), psi.sin());
+        let ey = c1.scale(yx).add(s1.scale(yy));
+        // N = |ẑ_F + ŷ| as a sum of squares: tight near the wrist singularity ẑ_F = −ŷ,
+        // where 2 + 2 ẑ_F·ŷ would lose its sign to interval overestimation.
+        let n = c1
+            .mul(cp)
+            .add_c(yx)
+            .sqr()
+            .add(s1.mul(cp).add_c(yy).sqr())
+            .add(sp.add_c(yz).sqr())
+            .sqrt();
+        let k = T::cst(self.sl).div(n);
+        let g1 = c1
+            .scale(py)
+            .sub(s1.scale(px))
+            .sub(k.mul(c1.scale(yy).sub(s1.scale(yx))));
+        let kk = c1
+            .scale(px)
+            .add(s1.scale(py))
+            .sub(k.mul(cp.add(ey)))
+            .add_c(-self.l1);
+        let zc = T::cst(pz).sub(k.mul(sp.add_c(yz)));
+        let a = kk.sub(cp.scale(self.l3));
+        let b = zc.sub(sp.scale(self.l3));
+        let g2 = a
+            .sqr()
+            .add(b.sqr())
+            .add_c(-self.l2 * self.l2)
+            .scale(0.5 / self.l2);
+        ([g1, g2], n)
+    }
+
+    fn value(&self, x: Vector2<f64>) -> Vector2<f64> {
+        let ([g1, g2], _) = self.residual(x.x, x.y);
+        Vector2::new(g1, g2)
+    }
+
+    fn jacobian(&self, x: Vector2<f64>) -> (Vector2<f64>, Matrix2<f64>) {
+        let ([g1, g2], _) = self.residual(Dual::var(x.x, 0), Dual::var(x.y, 1));
+        (
+            Vector2::new(g1.v, g2.v),
+            Matrix2::new(g1.d[0], g1.d[1], g2.d[0], g2.d[1]),
+        )
+    }
+
+    /// Newton from `x`; `None` if it does not converge to a residual below `1e-13`.
+    fn newton(&self, mut x: Vector2<f64>) -> Option<Vector2<f64>> {
+        for _ in 0..40 {
+            let (f, j) = self.jacobian(x);
+            let dx = j.lu().solve(&f)?;
+            x -= dx;
+            if !(x.x.is_finite() && x.y.is_finite()) {
+                return None;
+            }
+            if dx.amax() < 1e-15 {
+                break;
+            }
+        }
+        (self.value(x).amax() < 1e-12).then_some(x)
+    }
+}
+
+type Box2 = [Iv; 2];
+
+/// Outcome of one Krawczyk test.
+enum BoxFate {
+    Excluded,
+    Unique(Vector2<f64>),
+    Contract(Box2),
+    Split,
+}
+
+fn krawczyk(art: &Art, x: &Box2) -> BoxFate {
+    let ([f1, f2], n) = art.residual(Dual::var(x[0], 0), Dual::var(x[1], 1));
+    if n.v.hi < 2.0 * MIN_C5C6 {
+        // Entirely inside the excluded wrist-singular neighbourhood.
+        return BoxFate::Excluded;
+    }
+    if !f1.v.contains_zero() || !f2.v.contains_zero() {
+        return BoxFate::Excluded;
+    }
+    let jac = [[f1.d[0], f1.d[1]], [f2.d[0], f2.d[1]]];
+    if jac.iter().flatten().any(|v| !v.is_finite()) {
+        return BoxFate::Split;
+    }
+    let m = [x[0].mid(), x[1].mid()];
+    let jm = Matrix2::new(
+        jac[0][0].mid(),
+        jac[0][1].mid(),
+        jac[1][0].mid(),
+        jac[1][1].mid(),
+    );
+    let Some(y) = jm.try_inverse() else {
+        return BoxFate::Split;
+    };
+    if !y.iter().all(|v| v.is_finite()) {
+        return BoxFate::Split;
+    }
+    let (fm, _) = art.residual(Iv::point(m[0]), Iv::point(m[1]));
+    let dx = [x[0].sub(Iv::point(m[0])), x[1].sub(Iv::point(m[1]))];
+    let mut k = [ENTIRE; 2];
+    for i in 0..2 {
+        // m_i − Σ_j Y_ij f_j(m) + Σ_j (δ_ij − Σ_l Y_il J_lj) dx_j
+        let mut acc = Iv::point(m[i]);
+        for (j, fmj) in fm.iter().enumerate() {
+            acc = acc.sub(fmj.scale(y[(i, j)]));
+        }
+        for (j, dxj) in dx.iter().enumerate() {
+            let mut c = Iv::point(if i == j { 1.0 } else { 0.0 });
+            for (l, jl) in jac.iter().enumerate() {
+                c = c.sub(jl[j].scale(y[(i, l)]));
+            }
+            acc = acc.add(c.mul(*dxj));
+        }
+        k[i] = acc;
+    }
+    if k[0].strictly_inside(x[0]) && k[1].strictly_inside(x[1]) {
+        return BoxFate::Unique(Vector2::new(k[0].mid(), k[1].mid()));
+    }
+    match (k[0].intersect(x[0]), k[1].intersect(x[1])) {
+        (Some(a), Some(b)) => {
+            let shrink = (a.width() / x[0].width()).max(b.width() / x[1].width());
+            if shrink < 0.5 {
+                BoxFate::Contract([a, b])
+            } else {
+                BoxFate::Split
+            }
+        }
+        _ => BoxFate::Excluded,
+    }
+}
+
+/// The articulated arm: subdivision + Krawczyk for each offset class.
+fn articulated(setup: &Setup<'_>, stats: &mut CompleteSolve) -> Result<Vec<Candidate>, IkError> {
+    let ArmLengths::Articulated { l1, l2, l3 } = setup.structure.arm.lengths else {
+        return Err(IkError::Unsupported(
+            "articulated arm without lengths".into(),
+        ));
+    };
+    use std::f64::consts::PI;
+    // A generic window of the torus, so no root sits on the cut at ±π by symmetry.
+    const SHIFT: [f64; 2] = [0.123_456_789, -0.234_567_891];
+    const GRID: usize = 8;
+    let mut out = Vec::new();
+    let mut certified = true;
+    for sigma in [1.0, -1.0] {
+        let art = Art {
+            p: [setup.p.x, setup.p.y, setup.p.z],
+            y: [setup.y.x, setup.y.y, setup.y.z],
+            sl: sigma * setup.l,
+            l1,
+            l2,
+            l3,
+        };
+        let mut stack: Vec<Box2> = Vec::new();
+        let step = 2.0 * PI / GRID as f64;
+        for i in 0..GRID {
+            for j in 0..GRID {
+                let a = -PI + SHIFT[0] + step * i as f64;
+                let b = -PI + SHIFT[1] + step * j as f64;
+                stack.push([Iv::new(a, a + step), Iv::new(b, b + step)]);
+            }
+        }
+        let mut roots: Vec<Vector2<f64>> = Vec::new();
+        let mut unresolved: Vec<Vector2<f64>> = Vec::new();
+        let mut boxes = 0;
+        while let Some(x) = stack.pop() {
+            boxes += 1;
+            if boxes > MAX_BOXES {
+                certified = false;
+                break;
+            }
+            match krawczyk(&art, &x) {
+                BoxFate::Excluded => {}
+                BoxFate::Unique(guess) => {
+                    stats.certified_roots += 1;
+                    let inside = |r: &Vector2<f64>| {
+                        (x[0].lo - 1e-12..=x[0].hi + 1e-12).contains(&r.x)
+                            && (x[1].lo - 1e-12..=x[1].hi + 1e-12).contains(&r.y)
+                    };
+                    let centre = Vector2::new(x[0].mid(), x[1].mid());
+                    let root = [centre, guess]
+                        .into_iter()
+                        .filter_map(|s| art.newton(s))
+                        .find(inside)
+                        .unwrap_or(guess);
+                    roots.push(root);
+                }
+                BoxFate::Contract(b) => stack.push(b),
+                BoxFate::Split => {
+                    let (w0, w1) = (x[0].width(), x[1].width());
+                    if w0.max(w1) < MIN_BOX_WIDTH {
+                        unresolved.push(Vector2::new(x[0].mid(), x[1].mid()));
+                        continue;
+                    }
+                    let k = if w0 >= w1 { 0 } else { 1 };
+                    let m = x[k].mid();
+                    let mut a = x;
+                    let mut b = x;
+                    a[k] = Iv::new(x[k].lo, m);
+                    b[k] = Iv::new(m, x[k].hi);
+                    stack.push(a);
+                    stack.push(b);
+                }
+            }
+        }
+        stats.boxes += boxes;
+        stats.unresolved_boxes += unresolved.len();
+        if !unresolved.is_empty() {
+            certified = false;
+        }
+        // Undecided boxes: cluster, Newton, keep what converges (and the centres themselves:
+        // FK verification decides).
+        let mut clusters: Vec<Vector2<f64>> = Vec::new();
+        for u in unresolved {
+            if !clusters.iter().any(|c| (c - u).amax() < 1e-7) {
+                clusters.push(u);
+            }
+        }
+        for c in clusters {
+            roots.push(art.newton(c).unwrap_or(c));
+        }
+        // Dedupe on the torus.
+        let mut distinct: Vec<Vector2<f64>> = Vec::new();
+        for r in roots {
+            let same = |d: &Vector2<f64>| {
+                crate::ik::types::wrap_angle(d.x - r.x).abs() < 1e-9
+                    && crate::ik::types::wrap_angle(d.y - r.y).abs() < 1e-9
+            };
+            if !distinct.iter().any(same) {
+                distinct.push(r);
+            }
+        }
+        for r in distinct {
+            stats.reduced_roots += 1;
+            let (t1, psi) = (r.x, r.y);
+            let (s1, c1) = t1.sin_cos();
+            let (sp, cp) = psi.sin_cos();
+            let z = Vector3::new(c1 * cp, s1 * cp, sp);
+            let nz = (z + setup.y).norm();
+            if nz < 2.0 * MIN_C5C6 {
+                stats.singular_skipped += 1;
+                continue;
+            }
+            let w = setup.p - (z + setup.y) * (sigma * setup.l / nz);
+            let k = c1 * w.x + s1 * w.y - l1;
+            let t2 = (w.z - l3 * sp).atan2(k - l3 * cp);
+            out.push(Candidate {
+                x: [t1, t2, psi - t2],
+                sigma,
+            });
+        }
+    }
+    stats.certified &= certified;
+    Ok(out)
+}
+
+// ---------------------------------------------------------------------------------------
+// Public API.
+// ---------------------------------------------------------------------------------------
+
+fn sort_solutions(v: &mut [Solution]) {
+    v.sort_by(|a, b| {
+        a.joints
+            .iter()
+            .zip(&b.joints)
+            .map(|(x, y)| x.total_cmp(y))
+            .find(|o| o.is_ne())
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+}
+
+/// Every real solution for `target` (`T_base_last`, metres) with the bookkeeping of the
+/// reduction; see the module docs for the method, the guarantee and its exclusions.
+///
+/// An empty [`CompleteSolve::solutions`] means no real solution exists (with `certified`, a
+/// proof). Errors: a bad pose ([`validate_pose`]); [`IkError::Unsupported`] for robots
+/// without an `[ik]` section, with an arm the reduction does not cover (an offset wrist on a
+/// PUMA arm), or whose forearm chain does not match the named reference geometry.
+pub fn solve_all_detailed(
+    robot: &dyn Kinematics,
+    target: &Matrix4<f64>,
+) -> Result<CompleteSolve, IkError> {
+    validate_pose(target)?;
+    let setup = Setup::new(robot, target)?;
+    let mut stats = CompleteSolve {
+        solutions: Vec::new(),
+        reduction: Reduction::Decoupled,
+        certified: true,
+        reduced_roots: 0,
+        certified_roots: 0,
+        unresolved_boxes: 0,
+        boxes: 0,
+        singular_skipped: 0,
+    };
+    if setup.l == 0.0 {
+        // Decoupled: the closed form is complete (every arm branch × every wrist solution).
+        match closed_form::decoupled(robot, target) {
+            Ok(mut v) => {
+                stats.reduced_roots = v.len();
+                sort_solutions(&mut v);
+                stats.solutions = v;
+            }
+            Err(IkError::Unreachable { .. }) => {}
+            Err(IkError::Singular(_)) => stats.singular_skipped += 1,
+            Err(e) => return Err(e),
+        }
+        return Ok(stats);
+    }
+    setup.check_forearm()?;
+    let candidates = match setup.structure.arm.solver {
+        ArmSolver::Cartesian | ArmSolver::Cylindrical2 => {
+            stats.reduction = Reduction::Explicit;
+            explicit(&setup, &mut stats)
+        }
+        ArmSolver::Cylindrical1 | ArmSolver::Spherical => {
+            let (c, degree) = polynomial(&setup, &mut stats);
+            stats.reduction = Reduction::Polynomial { degree };
+            c
+        }
+        ArmSolver::Articulated => {
+            stats.reduction = Reduction::Subdivision;
+            articulated(&setup, &mut stats)?
+        }
+        ArmSolver::Puma => {
+            return Err(IkError::Unsupported(format!(
+                "complete solver: no reduction for an offset DUJ wrist on the PUMA arm of `{}`",
+                robot.name()
+            )));
+        }
+    };
+    finish(&setup, &candidates, &mut stats)?;
+    sort_solutions(&mut stats.solutions);
+    Ok(stats)
+}
+
+/// Every real solution for `target` (`T_base_last`, metres), verified by FK, distinct,
+/// sorted lexicographically (see [`solve_all_detailed`] and the module docs).
+///
+/// Errors: as [`solve_all_detailed`], plus [`IkError::Unreachable`] if there is no real
+/// solution.
+pub fn solve_all(robot: &dyn Kinematics, target: &Matrix4<f64>) -> Result<Vec<Solution>, IkError> {
+    let s = solve_all_detailed(robot, target)?;
+    if s.solutions.is_empty() {
+        return Err(IkError::Unreachable {
+            reason: format!(
+                "complete solver ({:?}, {}): no real solution with |c5 c6| >= {MIN_C5C6:e}",
+                s.reduction,
+                if s.certified {
+                    "certified"
+                } else {
+                    "not certified"
+                }
+            ),
+        });
+    }
+    Ok(s.solutions)
+}

@@ -54,11 +54,22 @@
 //! [`IterativeOptions::stagnation_ratio`] for [`IterativeOptions::stagnation_window`]
 //! iterations ([`BranchOutcome::Stagnated`]), or the iteration cap is hit
 //! ([`BranchOutcome::IterationLimit`]). Nothing is looped on and nothing NaN is returned.
+//!
+//! # Restarts
+//! With [`IterativeOptions::warm_start`] (default; off in [`IterativeOptions::paper`]) a
+//! failed run is retried from other starting forearm positions: the forearm of the same arm
+//! branch's converged other-class run, and, when the zero-offset guess itself is out of the
+//! branch's reach (the ERRATA's main failure cause, within about `L` of the workspace
+//! boundary), points one offset length away from the hand in fixed directions. Over 100
+//! random articulated poses this raised the rate at which the generating configuration is
+//! found from 87% to 97% (`tests/ik_table1.rs`).
 
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 
 use crate::ik::arm::ArmGeometry;
-use crate::ik::types::{IkError, Method, Solution, rotation, translation, validate_pose, verify};
+use crate::ik::types::{
+    IkError, Method, Solution, rotation, rotation_angle_between, translation, validate_pose, verify,
+};
 use crate::ik::wrist::{OffsetClass, WristGeometry, WristSolution};
 use crate::robot::Kinematics;
 
@@ -159,6 +170,10 @@ pub struct IterativeOptions {
     /// A converged run's solutions are kept if FK closes to this, metres and radians
     /// (default 1e-9).
     pub accept_tolerance: f64,
+    /// Rerun a failed (branch, class) from the forearm of the same arm branch's converged
+    /// other-class run (default true; off in [`IterativeOptions::paper`]). Recovers runs whose
+    /// zero-offset guess is out of the arm's reach (near the outer workspace boundary).
+    pub warm_start: bool,
 }
 
 impl Default for IterativeOptions {
@@ -172,16 +187,19 @@ impl Default for IterativeOptions {
             stagnation_window: 8,
             divergence_window: 4,
             accept_tolerance: 1e-9,
+            warm_start: true,
         }
     }
 }
 
 impl IterativeOptions {
-    /// The paper's iteration as printed: no Newton tail, wrist angles solved every iteration.
+    /// The paper's iteration as printed: zero-offset start only, no Newton tail, wrist angles
+    /// solved every iteration.
     pub fn paper() -> Self {
         IterativeOptions {
             newton_threshold: None,
             offset_mode: OffsetMode::WristAngles,
+            warm_start: false,
             ..Self::default()
         }
     }
@@ -225,6 +243,10 @@ pub struct BranchTrace {
     /// CPE after each iteration (Eq. 11), metres: `cpe[0]` is after the zero-offset initial
     /// guess (= `L` for a DUJ wrist).
     pub cpe: Vec<f64>,
+    /// FK orientation error (radians) at each iteration's joints, recorded in
+    /// [`OffsetMode::WristAngles`] mode (empty in [`OffsetMode::Bisector`] mode, which has no
+    /// wrist angles in the loop): round-off in every iteration, as Section 3.2 says.
+    pub orientation_error: Vec<f64>,
     /// How many of the iterations were Newton steps (they are the last ones).
     pub newton_steps: usize,
     /// How the run ended.
@@ -234,6 +256,9 @@ pub struct BranchTrace {
     pub last_joints: Option<Vec<f64>>,
     /// FK-verified solutions of a converged run (both twins of a DUJ class).
     pub solutions: Vec<Solution>,
+    /// The run did not start from the zero-offset guess but from another run's forearm
+    /// ([`IterativeOptions::warm_start`]).
+    pub warm_start: bool,
 }
 
 impl BranchTrace {
@@ -300,7 +325,109 @@ where
             traces.push(run_branch(robot, arm, wrist, pose, branch, class, opts));
         }
     }
+    if opts.warm_start {
+        warm_restarts(robot, arm, wrist, pose, opts, &mut traces);
+    }
     Ok(IterativeResult { traces })
+}
+
+/// Unit directions (axes and cube diagonals) for restarts whose zero-offset guess is out of
+/// reach: the true forearm origin lies about one offset length from the hand, so one of
+/// `B_P_last − |F_P_last| d` is usually inside the branch's reach.
+const RESTART_DIRECTIONS: [[f64; 3]; 14] = {
+    const S: f64 = 0.577_350_269_189_625_8; // 1/sqrt(3)
+    [
+        [1.0, 0.0, 0.0],
+        [-1.0, 0.0, 0.0],
+        [0.0, 1.0, 0.0],
+        [0.0, -1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.0, -1.0],
+        [S, S, S],
+        [S, S, -S],
+        [S, -S, S],
+        [S, -S, -S],
+        [-S, S, S],
+        [-S, S, -S],
+        [-S, -S, S],
+        [-S, -S, -S],
+    ]
+};
+
+/// At most this many restarts per failed (branch, class) run.
+const MAX_RESTARTS: usize = 3;
+
+/// Reruns failed (branch, class) runs from other starting points
+/// ([`IterativeOptions::warm_start`]): first from the forearm of a converged run of the same arm branch and the
+/// other class (`B_P_F = B_P_last − B_R_F F_P_last(σ)` with that run's forearm), then, if the
+/// zero-offset guess itself was out of the branch's reach, from `B_P_last − ℓ d` for the
+/// directions `d` of [`RESTART_DIRECTIONS`] that the branch can reach (`ℓ` the offset
+/// length). The first rerun that converges replaces the failed trace; otherwise the failed
+/// trace keeps its outcome and, if it had no iterate, takes a rerun's last joints as a
+/// fallback seed.
+fn warm_restarts<A, W>(
+    robot: &dyn Kinematics,
+    arm: &A,
+    wrist: &W,
+    pose: &Matrix4<f64>,
+    opts: &IterativeOptions,
+    traces: &mut [BranchTrace],
+) where
+    A: ArmInverse + ?Sized,
+    W: WristInverse + ?Sized,
+{
+    let (r_t, p_t) = split(pose);
+    // Offset length: |F_P_last| of any class (the same for every orientation without a tool).
+    let offset_len = wrist
+        .offset_vector(&Matrix3::identity(), OffsetClass::Principal)
+        .map(|o| o.norm())
+        .unwrap_or(0.0);
+    for i in 0..traces.len() {
+        if traces[i].outcome == BranchOutcome::Converged {
+            continue;
+        }
+        let (branch, class) = (traces[i].branch, traces[i].class);
+        let mut starts = Vec::new();
+        if let Some(donor) = traces
+            .iter()
+            .find(|t| t.branch == branch && t.class != class && !t.solutions.is_empty())
+            .map(|t| t.solutions[0].joints.clone())
+            && let Some(t_f) = robot.forearm_unchecked(&donor)
+        {
+            let (r_f, _) = split(&t_f);
+            if let Ok(offset) = wrist.offset_vector(&(r_f.transpose() * r_t), class) {
+                starts.push(p_t - r_f * offset);
+            }
+        }
+        let unreachable_start = matches!(
+            traces[i].outcome,
+            BranchOutcome::Unreachable { iteration: 1, .. }
+        );
+        if unreachable_start && offset_len > 0.0 {
+            starts.extend(
+                RESTART_DIRECTIONS
+                    .iter()
+                    .map(|d| p_t - offset_len * Vector3::new(d[0], d[1], d[2])),
+            );
+        }
+        let mut runs = 0;
+        for p_f0 in starts {
+            if runs >= MAX_RESTARTS {
+                break;
+            }
+            if arm.solve_branch(&p_f0, branch).is_err() {
+                continue;
+            }
+            runs += 1;
+            let rerun = run_branch_from(robot, arm, wrist, pose, branch, class, opts, &p_f0);
+            if rerun.outcome == BranchOutcome::Converged {
+                traces[i] = rerun;
+                break;
+            } else if traces[i].last_joints.is_none() {
+                traces[i].last_joints = rerun.last_joints;
+            }
+        }
+    }
 }
 
 fn check_options(opts: &IterativeOptions) -> Result<(), IkError> {
@@ -332,6 +459,8 @@ struct State {
     offset: Vector3<f64>,
     p_hand: Vector3<f64>,
     cpe: f64,
+    /// FK orientation error at the current joints ([`OffsetMode::WristAngles`] only).
+    orientation_error: Option<f64>,
 }
 
 /// Arm branch → joints, forearm → wrist offset → CPE. `Err((singular?, reason))`.
@@ -358,6 +487,7 @@ where
         .ok_or_else(|| IkError::Unsupported("robot has no forearm chain".into()))?;
     let (r_f, p_f) = split(&t_f);
     let f_r_last = r_f.transpose() * target.0;
+    let mut orientation_error = None;
     let offset = match mode {
         OffsetMode::Bisector => wrist.offset_vector(&f_r_last, class)?,
         OffsetMode::WristAngles => {
@@ -371,6 +501,10 @@ where
             let t_w = robot
                 .wrist_unchecked(q)
                 .ok_or_else(|| IkError::Unsupported("robot has no wrist chain".into()))?;
+            orientation_error = Some(rotation_angle_between(
+                &rotation(&robot.fk_unchecked(q)),
+                target.0,
+            ));
             translation(&t_w)
         }
     };
@@ -385,6 +519,7 @@ where
         offset,
         p_hand,
         cpe,
+        orientation_error,
     })
 }
 
@@ -453,18 +588,41 @@ where
     A: ArmInverse + ?Sized,
     W: WristInverse + ?Sized,
 {
+    let p_t = translation(pose);
+    run_branch_from(robot, arm, wrist, pose, branch, class, opts, &p_t)
+}
+
+/// [`run_branch`] from an explicit first forearm position `p_f0` (metres, base frame) instead
+/// of the zero-offset guess `B_P_F = B_P_last` (then `cpe[0]` is no longer `L`).
+#[allow(clippy::too_many_arguments)]
+pub fn run_branch_from<A, W>(
+    robot: &dyn Kinematics,
+    arm: &A,
+    wrist: &W,
+    pose: &Matrix4<f64>,
+    branch: usize,
+    class: OffsetClass,
+    opts: &IterativeOptions,
+    p_f0: &Vector3<f64>,
+) -> BranchTrace
+where
+    A: ArmInverse + ?Sized,
+    W: WristInverse + ?Sized,
+{
     let (r_t, p_t) = split(pose);
     let mut trace = BranchTrace {
         branch,
         class,
         cpe: Vec::new(),
+        orientation_error: Vec::new(),
         newton_steps: 0,
         outcome: BranchOutcome::IterationLimit,
         last_joints: None,
         solutions: Vec::new(),
+        warm_start: *p_f0 != p_t,
     };
     let mut q = vec![0.0; robot.dof()];
-    let mut p_f = p_t; // zero-offset initial guess
+    let mut p_f = *p_f0;
     let mut newton = opts.newton_threshold;
     let mut growth = 0usize;
     let mut slow = 0usize;
@@ -531,6 +689,9 @@ where
         };
         let prev = trace.cpe.last().copied();
         trace.cpe.push(next.cpe);
+        if let Some(e) = next.orientation_error {
+            trace.orientation_error.push(e);
+        }
         q.clone_from(&next.q);
         p_f = p_t - next.r_f * next.offset;
         let cpe = next.cpe;

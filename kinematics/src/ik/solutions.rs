@@ -379,4 +379,79 @@ mod tests {
         assert_eq!(branch_of(&robot, &[0.0; 5]), None);
         assert_eq!(branch_of(&self::robot("ur5e"), &[0.0; 6]), None);
     }
+    fn path(a: &[f64; 6], b: &[f64; 6], t: f64) -> Vec<f64> {
+        a.iter().zip(b).map(|(x, y)| x + t * (y - x)).collect()
+    }
+
+    #[test]
+    fn follower_keeps_the_branch_along_a_smooth_path() {
+        let robot = robot("spherical-duj");
+        let (a, b) = (
+            [0.2, 0.3, 0.8, -0.4, 0.2, -0.3],
+            [1.4, -0.5, 1.1, 0.9, -0.6, 0.5],
+        );
+        let n = 25;
+        let poses: Vec<_> = (0..=n)
+            .map(|k| robot.fk_unchecked(&path(&a, &b, k as f64 / n as f64)))
+            .collect();
+        let traj = follow(&robot, &poses, &a, &TrajectoryOptions::default()).unwrap();
+        assert!(traj.events.is_empty(), "{:?}", traj.events);
+        for (k, p) in traj.points.iter().enumerate() {
+            let p = p.as_ref().unwrap();
+            let expect = path(&a, &b, k as f64 / n as f64);
+            assert!(
+                max_difference(&robot, &p.solution.joints, &expect) < 1e-8,
+                "{k}"
+            );
+            assert_eq!(p.branch, branch_of(&robot, &a));
+        }
+    }
+
+    #[test]
+    fn follower_reports_a_singularity_crossing() {
+        // PUMA 560 through its wrist singularity θ5 = 0 (det J ∝ sin θ5).
+        let robot = robot("puma560");
+        let (a, b) = (
+            [0.3, -0.6, 0.5, 0.4, 0.35, 0.2],
+            [0.5, -0.4, 0.3, 0.6, -0.37, 0.4],
+        );
+        let n = 20;
+        let poses: Vec<_> = (0..=n)
+            .map(|k| robot.fk_unchecked(&path(&a, &b, k as f64 / n as f64)))
+            .collect();
+        let traj = follow(&robot, &poses, &a, &TrajectoryOptions::default()).unwrap();
+        let crossing: Vec<usize> = traj
+            .events
+            .iter()
+            .filter_map(|e| match e {
+                TrajectoryEvent::SingularityCrossed { index, .. } => Some(*index),
+                _ => None,
+            })
+            .collect();
+        // θ5(k) = 0.35 − 0.036 k vanishes at k = 9.72: between poses 9 and 10. The wrist
+        // solution label (sign of the subproblem-2 root) flips there too.
+        assert_eq!(crossing, vec![10], "{:?}", traj.events);
+        assert!(
+            traj.events
+                .iter()
+                .any(|e| matches!(e, TrajectoryEvent::BranchSwitch { index: 10, .. }))
+        );
+        assert!(traj.points.iter().all(|p| p.is_some()));
+        // An unreachable pose is a Failed event, not an error.
+        let mut far = poses[0];
+        far[(0, 3)] = 9.0;
+        let traj = follow(
+            &robot,
+            &[poses[0], far, poses[1]],
+            &a,
+            &TrajectoryOptions::default(),
+        )
+        .unwrap();
+        assert!(matches!(
+            traj.events.as_slice(),
+            [TrajectoryEvent::Failed { index: 1, .. }]
+        ));
+        assert!(traj.points[1].is_none() && traj.points[2].is_some());
+        assert!(follow(&robot, &poses, &[0.0; 2], &TrajectoryOptions::default()).is_err());
+    }
 }

@@ -28,7 +28,7 @@ use crate::ik::iterative::{self, BranchOutcome, BranchTrace, IterativeOptions};
 use crate::ik::numeric::{self, NumericOptions};
 use crate::ik::solutions::{self, DEDUPE_TOLERANCE};
 use crate::ik::structure::ik_structure;
-use crate::ik::types::{IkError, Solution, validate_pose};
+use crate::ik::types::{IkError, Method, Solution, rotation, validate_pose, verify};
 use crate::ik::wrist::{OffsetClass, WristGeometry};
 use crate::model::WholeSolver;
 use crate::robot::Kinematics;
@@ -135,6 +135,32 @@ fn describe(traces: &[BranchTrace]) -> String {
     parts.join(", ")
 }
 
+/// A numeric solution and every other wrist solution on its forearm that closes FK as well
+/// (for the DUJ wrist: its twin `(θ4, θ5 + π, π − θ6)`, same pose).
+fn with_wrist_twins(
+    robot: &dyn Kinematics,
+    wrist: &WristGeometry,
+    pose: &Matrix4<f64>,
+    s: Solution,
+    opts: &SolveOptions,
+) -> Vec<Solution> {
+    let mut out = Vec::with_capacity(2);
+    if let Some(t_f) = robot.forearm_unchecked(&s.joints)
+        && let Ok(all) = wrist.solve(&(rotation(&t_f).transpose() * rotation(pose)))
+    {
+        for w in all {
+            let mut q = s.joints.clone();
+            wrist.scatter(&w.angles, &mut q);
+            let v = verify(robot, pose, q, s.iterations, Method::Numeric);
+            if numeric_accept(&v, opts.accept_tolerance) {
+                out.push(v);
+            }
+        }
+    }
+    out.push(s);
+    out
+}
+
 /// [`solve_all`] with explicit options.
 pub fn solve_all_with(
     robot: &dyn Kinematics,
@@ -154,6 +180,7 @@ pub fn solve_all_with(
             let res = iterative::iterate(robot, pose, &opts.iterative)?;
             let mut out = res.solutions();
             if opts.numeric_fallback {
+                let wrist = WristGeometry::from_robot(robot)?;
                 for t in &res.traces {
                     if t.outcome == BranchOutcome::Converged {
                         continue;
@@ -162,7 +189,7 @@ pub fn solve_all_with(
                         && let Ok(s) = numeric::solve(robot, pose, seed, &opts.numeric)
                         && numeric_accept(&s, opts.accept_tolerance)
                     {
-                        out.push(s);
+                        out.extend(with_wrist_twins(robot, &wrist, pose, s, opts));
                     }
                 }
                 if out.is_empty() {

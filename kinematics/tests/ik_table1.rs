@@ -1,0 +1,281 @@
+//! Table 1 of Williams (1999) on random reachable poses, and the reference data's IK cases.
+//!
+//! Poses come from random joint vectors (arm joints uniform, prismatic `r` in [0.2, 1.5] m,
+//! `θ4` uniform, `θ5`, `θ6` within ±50°) through the interpreter's forward kinematics, so the
+//! generating configuration is a known solution; every returned solution is re-checked here
+//! through the interpreter. Expected counts are the paper's Table 1 as confirmed by the ERRATA
+//! (independent many-start solver): 4, 4, 4, 8 for Cartesian, Cylindrical I, Cylindrical II and
+//! spherical with the DUJ wrist.
+//!
+//! Default: 200 poses per robot (debug build, a few seconds). The full 1000-pose version is
+//! `table1_thousand_poses` (`#[ignore]`, run with `cargo test --release -p kinematics --test
+//! ik_table1 -- --ignored --nocapture`).
+
+use kinematics::ik::iterative::{self, BranchOutcome, IterativeOptions};
+use kinematics::ik::solver::{Strategy, solve_all, strategy};
+use kinematics::ik::{Method, Solution, rotation, rotation_angle_between, translation, wrap_angle};
+use kinematics::model::JointKind;
+use kinematics::nalgebra::Matrix4;
+use kinematics::{DhRobot, Kinematics};
+use rand::rngs::StdRng;
+use rand::{Rng, SeedableRng};
+
+fn robot(name: &str) -> DhRobot {
+    let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+    DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// A random Table-1 configuration: arm joints uniform (prismatic `r` in [0.2, 1.5] m, other
+/// prismatic joints in [-1, 1] m), θ4 uniform, θ5 and θ6 within ±50°.
+fn random_q(robot: &DhRobot, rng: &mut StdRng) -> Vec<f64> {
+    let pi = std::f64::consts::PI;
+    let lim = 50f64.to_radians();
+    robot
+        .model()
+        .joints
+        .iter()
+        .map(|j| match (j.kind, j.name.as_str()) {
+            (JointKind::Prismatic, "r") => rng.random_range(0.2..1.5),
+            (JointKind::Prismatic, _) => rng.random_range(-1.0..1.0),
+            (JointKind::Revolute, "theta5" | "theta6") => rng.random_range(-lim..lim),
+            (JointKind::Revolute, _) => rng.random_range(-pi..pi),
+        })
+        .collect()
+}
+
+fn max_diff(robot: &DhRobot, a: &[f64], b: &[f64]) -> f64 {
+    a.iter()
+        .zip(b)
+        .zip(&robot.model().joints)
+        .map(|((x, y), j)| match j.kind {
+            JointKind::Revolute => wrap_angle(x - y).abs(),
+            JointKind::Prismatic => (x - y).abs(),
+        })
+        .fold(0.0, f64::max)
+}
+
+/// FK closure through the interpreter, independent of the solution's own error fields.
+fn assert_closes(robot: &DhRobot, pose: &Matrix4<f64>, s: &Solution) {
+    let t = robot.fk(&s.joints).unwrap();
+    let dp = (translation(&t) - translation(pose)).norm();
+    let dr = rotation_angle_between(&rotation(&t), &rotation(pose));
+    assert!(
+        dp < 1e-9 && dr < 1e-9,
+        "{}: FK error {dp:e} m, {dr:e} rad at {:?}",
+        robot.name(),
+        s.joints
+    );
+    assert!(s.joints.iter().all(|x| x.is_finite()));
+}
+
+fn distinct(robot: &DhRobot, sols: &[Solution]) -> usize {
+    let mut reps: Vec<&Solution> = Vec::new();
+    for s in sols {
+        if !reps
+            .iter()
+            .any(|r| max_diff(robot, &r.joints, &s.joints) < 1e-6)
+        {
+            reps.push(s);
+        }
+    }
+    reps.len()
+}
+
+fn table1(name: &str, expected: usize, poses: usize, seed: u64) {
+    let robot = robot(name);
+    let mut rng = StdRng::seed_from_u64(seed);
+    for _ in 0..poses {
+        let q = random_q(&robot, &mut rng);
+        let pose = robot.fk(&q).unwrap();
+        let sols = solve_all(&robot, &pose).unwrap_or_else(|e| panic!("{name} {q:?}: {e}"));
+        assert_eq!(sols.len(), expected, "{name}: {q:?} gave {:#?}", sols);
+        assert_eq!(distinct(&robot, &sols), expected, "{name}: duplicates");
+        for s in &sols {
+            assert_closes(&robot, &pose, s);
+        }
+        let best = sols
+            .iter()
+            .map(|s| max_diff(&robot, &s.joints, &q))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            best < 1e-8,
+            "{name}: generating configuration {q:?} not found (closest {best:e})"
+        );
+        // The iterative driver alone gives the same count (a cross-check of the closed forms
+        // for Cartesian and Cylindrical II).
+        let it = iterative::iterate(&robot, &pose, &IterativeOptions::default()).unwrap();
+        assert!(
+            it.traces
+                .iter()
+                .all(|t| t.outcome == BranchOutcome::Converged),
+            "{name} {q:?}"
+        );
+        assert_eq!(
+            distinct(&robot, &it.solutions()),
+            expected,
+            "{name} iterative {q:?}"
+        );
+    }
+}
+
+const DEFAULT_POSES: usize = 200;
+
+#[test]
+fn table1_cartesian_duj_4() {
+    assert!(matches!(
+        strategy(&robot("cartesian-duj")).unwrap(),
+        Strategy::WholeClosedForm(_)
+    ));
+    table1("cartesian-duj", 4, DEFAULT_POSES, 1);
+}
+
+#[test]
+fn table1_cylindrical1_duj_4() {
+    assert_eq!(
+        strategy(&robot("cylindrical1-duj")).unwrap(),
+        Strategy::Iterative
+    );
+    table1("cylindrical1-duj", 4, DEFAULT_POSES, 2);
+}
+
+#[test]
+fn table1_cylindrical2_duj_4() {
+    table1("cylindrical2-duj", 4, DEFAULT_POSES, 3);
+}
+
+#[test]
+fn table1_spherical_duj_8() {
+    table1("spherical-duj", 8, DEFAULT_POSES, 4);
+}
+
+#[test]
+#[ignore = "1000 poses per robot; run in release"]
+fn table1_thousand_poses() {
+    table1("cartesian-duj", 4, 1000, 11);
+    table1("cylindrical1-duj", 4, 1000, 12);
+    table1("cylindrical2-duj", 4, 1000, 13);
+    table1("spherical-duj", 8, 1000, 14);
+}
+
+/// Articulated arm: Table 1's 16 is not universal (ERRATA: 4 to 24 real solutions). The
+/// iterative method (+ numeric fallback for failed runs) is checked for correctness — every
+/// solution closes FK, no duplicates — and its count distribution is reported; the complete
+/// count is the complete solver's business. The generating configuration must be found in
+/// most poses (it is missed only when its branch run fails and the fallback does not land on
+/// it).
+fn articulated_counts(poses: usize, seed: u64) -> (Vec<usize>, usize, usize) {
+    let robot = robot("articulated-duj");
+    let mut rng = StdRng::seed_from_u64(seed);
+    let mut hist = vec![0usize; 33];
+    let mut generating_found = 0;
+    let mut numeric_used = 0;
+    for _ in 0..poses {
+        let q = random_q(&robot, &mut rng);
+        let pose = robot.fk(&q).unwrap();
+        let sols = solve_all(&robot, &pose).unwrap_or_else(|e| panic!("{q:?}: {e}"));
+        assert_eq!(distinct(&robot, &sols), sols.len());
+        for s in &sols {
+            assert_closes(&robot, &pose, s);
+        }
+        if sols.iter().any(|s| s.method == Method::Numeric) {
+            numeric_used += 1;
+        }
+        if sols.iter().any(|s| max_diff(&robot, &s.joints, &q) < 1e-8) {
+            generating_found += 1;
+        }
+        hist[sols.len().min(32)] += 1;
+    }
+    (hist, generating_found, numeric_used)
+}
+
+#[test]
+fn articulated_duj_iterative_counts() {
+    let poses = 100;
+    let (hist, found, numeric) = articulated_counts(poses, 5);
+    let report: Vec<String> = hist
+        .iter()
+        .enumerate()
+        .filter(|(_, n)| **n > 0)
+        .map(|(k, n)| format!("{k}: {n}"))
+        .collect();
+    println!(
+        "articulated-duj, {poses} poses: solution counts {{{}}}, generating configuration found in {found}, numeric fallback contributed in {numeric}",
+        report.join(", ")
+    );
+    assert!(
+        found * 100 >= poses * 95,
+        "generating configuration found in only {found}/{poses}"
+    );
+    // Most poses have the full 16 (ERRATA: 65% by an independent solver).
+    assert!(hist[16] * 2 >= poses, "{report:?}");
+}
+
+#[test]
+#[ignore = "1000 poses; run in release with --nocapture for the distribution"]
+fn articulated_duj_iterative_counts_thousand() {
+    let (hist, found, numeric) = articulated_counts(1000, 15);
+    println!("articulated-duj 1000 poses: {hist:?}, generating found {found}, numeric {numeric}");
+    assert!(found >= 950);
+}
+
+fn reference() -> serde_json::Value {
+    let path = format!(
+        "{}/../tests/data/paper-robots.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect()
+}
+
+/// Every solution listed in the reference data (independent many-start LM + reduced solvers)
+/// is found, to 1e-6, and nothing else is returned.
+#[test]
+fn reference_ik_cases_found() {
+    let data = reference();
+    for (key, name) in [
+        ("cartesian", "cartesian-duj"),
+        ("cyl1", "cylindrical1-duj"),
+        ("cyl2", "cylindrical2-duj"),
+        ("spherical", "spherical-duj"),
+        ("articulated", "articulated-duj"),
+    ] {
+        let robot = robot(name);
+        for case in data["manipulators"][key]["ik_cases"].as_array().unwrap() {
+            let rows = case["T_B_H"].as_array().unwrap();
+            let mut pose = Matrix4::zeros();
+            for (r, row) in rows.iter().enumerate() {
+                for (c, x) in floats(row).into_iter().enumerate() {
+                    pose[(r, c)] = x;
+                }
+            }
+            let sols = solve_all(&robot, &pose).unwrap_or_else(|e| panic!("{name}: {e}"));
+            let listed = case["solutions"].as_array().unwrap();
+            for l in listed {
+                let q = floats(&l["q"]);
+                let best = sols
+                    .iter()
+                    .map(|s| max_diff(&robot, &s.joints, &q))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(
+                    best < 1e-6,
+                    "{name}: reference solution {q:?} not found (closest {best:e})"
+                );
+            }
+            assert_eq!(
+                sols.len(),
+                listed.len(),
+                "{name}: {} found, {} listed",
+                sols.len(),
+                listed.len()
+            );
+            assert_eq!(case["n_solutions"].as_u64().unwrap() as usize, listed.len());
+        }
+    }
+}

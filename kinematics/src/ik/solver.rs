@@ -6,16 +6,20 @@
 //!   [`closed_form::cylindrical2_duj`] (Eq. 8, Eqs. 9–10);
 //! - an arm with a decoupled wrist (spherical, or DUJ with `L = 0`) →
 //!   [`closed_form::decoupled`];
-//! - an arm with the offset DUJ wrist → the iterative method ([`iterative::iterate`]), every
-//!   branch; a run that stalls, diverges or loses its branch is handed to the numeric solver
-//!   ([`numeric::solve`], damped least squares) seeded with the run's last iterate, and if no
-//!   run converges at all, to many-start numeric search;
+//! - an arm with the offset DUJ wrist ([`SolveOptions::complete`], the default) → the
+//!   iterative method ([`iterative::iterate`]) when the fast-path certificate
+//!   ([`complete::fast_path_certificate`]) proves it finds every solution and it found the
+//!   certified count; otherwise the complete solver ([`complete::solve_all`]);
+//! - the same without `complete`, or where the complete solver does not apply → the
+//!   iterative method, every branch; a run that stalls, diverges or loses its branch is
+//!   handed to the numeric solver ([`numeric::solve`], damped least squares) seeded with the
+//!   run's last iterate, and if no run converges at all, to many-start numeric search;
 //! - no `[ik]` section → many-start numeric search ([`numeric::many_start`]).
 //!
-//! "All solutions" here means what these methods find: complete for the closed forms; for the
-//! iterative method the Table 1 count on typical poses, but not a proof of completeness (see
-//! ERRATA: near the first joint axis and the outer workspace boundary real solutions can be
-//! missed). Each [`Solution`] says which method found it.
+//! "All solutions" means: complete for the closed forms and the complete/certified path;
+//! without it, the iterative method gives the Table 1 count on typical poses but no proof
+//! (ERRATA: near the first joint axis and the outer workspace boundary real solutions can be
+//! missed). Each [`Solution`]'s `method` says which method answered.
 //!
 //! Poses are `T_base_last` (metres); joint vectors are in declaration order (radians /
 //! metres), revolute angles wrapped to `[-π, π)`.
@@ -24,6 +28,7 @@ use nalgebra::Matrix4;
 
 use crate::ik::arm::ArmGeometry;
 use crate::ik::closed_form;
+use crate::ik::complete;
 use crate::ik::iterative::{self, BranchOutcome, BranchTrace, IterativeOptions};
 use crate::ik::numeric::{self, NumericOptions};
 use crate::ik::solutions::{self, DEDUPE_TOLERANCE};
@@ -81,6 +86,11 @@ pub struct SolveOptions {
     pub dedupe_tolerance: f64,
     /// A numeric result is kept only if FK closes to this, metres and radians.
     pub accept_tolerance: f64,
+    /// For offset-wrist robots, return a provably complete set: the iterative method's
+    /// solutions only when [`complete::fast_path_certificate`] holds and they reach its
+    /// count, otherwise [`complete::solve_all`] (default true). With `false`, the paper's
+    /// iterative method plus the numeric fallback answers, without a completeness claim.
+    pub complete: bool,
 }
 
 impl Default for SolveOptions {
@@ -93,6 +103,7 @@ impl Default for SolveOptions {
             rng_seed: 0x5eed,
             dedupe_tolerance: DEDUPE_TOLERANCE,
             accept_tolerance: 1e-9,
+            complete: true,
         }
     }
 }
@@ -161,6 +172,40 @@ fn with_wrist_twins(
     out
 }
 
+/// The certified path for an offset DUJ wrist: the iterative method when
+/// [`complete::fast_path_certificate`] proves it finds everything (and it found the certified
+/// count), otherwise the complete solver ([`complete::solve_all`]). `Unsupported` if the
+/// complete solver does not cover the robot.
+fn complete_path(
+    robot: &dyn Kinematics,
+    pose: &Matrix4<f64>,
+    opts: &SolveOptions,
+) -> Result<Vec<Solution>, IkError> {
+    let certified = complete::fast_path_certificate(robot, pose)?;
+    if certified.holds
+        && let Some(count) = certified.solutions
+    {
+        let res = iterative::iterate(robot, pose, &opts.iterative)?;
+        let mut fast = solutions::dedupe(robot, res.solutions(), opts.dedupe_tolerance);
+        if fast.len() == count {
+            if count == 0 {
+                return Err(IkError::Unreachable {
+                    reason: format!(
+                        "no real solution (fast-path certificate: {})",
+                        certified.reason
+                    ),
+                });
+            }
+            solutions::sort_lexicographic(&mut fast);
+            return Ok(fast);
+        }
+    }
+    let mut all = complete::solve_all(robot, pose)?;
+    all = solutions::dedupe(robot, all, opts.dedupe_tolerance);
+    solutions::sort_lexicographic(&mut all);
+    Ok(all)
+}
+
 /// [`solve_all`] with explicit options.
 pub fn solve_all_with(
     robot: &dyn Kinematics,
@@ -177,6 +222,13 @@ pub fn solve_all_with(
         }
         Strategy::Decoupled => closed_form::decoupled(robot, pose)?,
         Strategy::Iterative => {
+            if opts.complete {
+                match complete_path(robot, pose, opts) {
+                    Ok(v) => return Ok(v),
+                    Err(IkError::Unsupported(_)) => {}
+                    Err(e) => return Err(e),
+                }
+            }
             let res = iterative::iterate(robot, pose, &opts.iterative)?;
             let mut out = res.solutions();
             if opts.numeric_fallback {

@@ -9,6 +9,7 @@
 mod cmd;
 mod input;
 mod output;
+mod plot;
 
 use std::process::ExitCode;
 

@@ -27,7 +27,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 pub(crate) use convergence::{CPE_FLOOR_M, ConvergenceData, convergence};
-pub(crate) use heatmap::{Curve, HeatmapData, PointSet, ZeroLevel, heatmap};
+pub(crate) use heatmap::{Curve, HeatmapData, PointSet, ZeroLevel, heatmap, zero_level_segments};
 
 /// Output format of a plot, chosen from the file extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

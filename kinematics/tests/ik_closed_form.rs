@@ -379,3 +379,68 @@ fn degenerate_and_bad_input_are_typed_errors() {
         Err(IkError::Joints(_))
     ));
 }
+
+/// `solve_nearest` returns the generating configuration from a nearby seed (the shortcut
+/// through the seed's own branch for the iterative robots) and, from a random seed, the
+/// member of `solve_all` nearest to it.
+#[test]
+fn nearest_solution() {
+    use kinematics::ik::solutions::{distance, nearest};
+    for (k, name) in [
+        "cylindrical1-duj",
+        "spherical-duj",
+        "articulated-duj",
+        "puma560",
+        "cartesian-duj",
+    ]
+    .iter()
+    .enumerate()
+    {
+        let robot = robot(name);
+        let mut rng = StdRng::seed_from_u64(100 + k as u64);
+        for _ in 0..30 {
+            let q = random_q(&robot, &mut rng, 50.0);
+            let pose = robot.fk(&q).unwrap();
+            let seed: Vec<f64> = q
+                .iter()
+                .map(|x| x + rng.random_range(-0.01..0.01))
+                .collect();
+            let near = solve_nearest(&robot, &pose, &seed).unwrap();
+            assert!(closes(&robot, &pose, &near));
+            assert!(
+                max_diff(&robot, &near.joints, &q) < 1e-8,
+                "{name}: {q:?} -> {:?}",
+                near.joints
+            );
+            let far = random_q(&robot, &mut rng, 180.0);
+            let got = solve_nearest(&robot, &pose, &far).unwrap();
+            let all = solve_all(&robot, &pose).unwrap();
+            let best = nearest(&robot, &all, &far).unwrap();
+            assert!(
+                (distance(&robot, &got.joints, &far) - distance(&robot, &best.joints, &far)).abs()
+                    < 1e-9,
+                "{name}: nearest {:?} vs {:?}",
+                got.joints,
+                best.joints
+            );
+        }
+    }
+}
+
+/// A robot without `[ik]` goes through the numeric many-start search.
+#[test]
+fn ur5e_through_the_numeric_solver() {
+    let robot = robot("ur5e");
+    assert_eq!(strategy(&robot).unwrap(), Strategy::Numeric);
+    let q = [0.4, -1.1, 1.3, -0.6, 1.2, 0.3];
+    let pose = robot.fk(&q).unwrap();
+    let sols = solve_all(&robot, &pose).unwrap();
+    assert!(!sols.is_empty() && sols.len() <= 8, "{}", sols.len());
+    assert!(
+        sols.iter()
+            .all(|s| s.method == Method::Numeric && closes(&robot, &pose, s))
+    );
+    let near = solve_nearest(&robot, &pose, &q).unwrap();
+    assert!(closes(&robot, &pose, &near));
+    assert!(max_diff(&robot, &near.joints, &q) < 1e-6);
+}

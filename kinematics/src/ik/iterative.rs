@@ -36,14 +36,25 @@
 //! converges quadratically. A Newton step that does not decrease CPE is discarded and the
 //! branch continues by fixed-point steps.
 //!
-//! Measured over 1000 random Table-1 poses per robot (`tests/ik_convergence.rs`,
-//! `newton_tail_savings`): to reach 1e-10 m the pure iteration needs a median of 6
-//! (cylindrical, spherical) to 7 (articulated) iterations and up to ~15–20; with the Newton
-//! tail from 1e-3 m the median is 3–4 (first iteration, one or two fixed-point steps, one or
-//! two Newton steps), and the long tails disappear (max ≈ 6) because Newton does not depend on
-//! the contraction ratio `L/(2r)`. Each Newton step costs a Jacobian and a 6×6 LU, several
-//! times a fixed-point step, so the saving in time is smaller than in iterations; it matters
-//! most for slowly contracting branches (small moment arm).
+//! Measured (`tests/ik_convergence.rs`, `newton_tail_savings`: 100 random Table-1 poses per
+//! robot, every (branch, class) run that converges both ways, iterations to CPE < 1e-10 m):
+//!
+//! | robot | pure: median / p90 / max | Newton tail from 1e-3 m: median / p90 / max |
+//! |---|---|---|
+//! | cylindrical1-duj | 6 / 8 / 9 | 4 / 4 / 5 |
+//! | spherical-duj | 6 / 8 / 9 | 4 / 5 / 5 |
+//! | articulated-duj | 7 / 10 / 65 | 4 / 5 / 15 |
+//!
+//! So the tail saves 2–3 iterations on typical runs and removes the long tails of slowly
+//! contracting runs (ratio near 1 close to arm singularities), since Newton does not depend
+//! on the contraction ratio `L/(2r)`. In wall time (release build, interpreter robots, 100
+//! poses × all runs) it is about break-even: 1.20 vs 1.21 ms (cylindrical I), 2.15 vs 2.35 ms
+//! (spherical), 4.67 vs 4.20 ms (articulated, where the long tails are): a Newton step costs a
+//! 6×6 Jacobian and LU, several fixed-point steps' worth with the interpreter. The pure
+//! iteration's answer is also less accurate in joint space when it contracts slowly (CPE
+//! 1e-10 m left up to ~1e-8 rad), which the Newton tail fixes. Cartesian and Cylindrical II
+//! need no tail: their forearm z axis is constant, so by the bisector identity the second
+//! iteration is exact (that is why they have closed forms).
 //!
 //! # Failure detection
 //! A branch ends, reported in its [`BranchTrace`], when the arm branch becomes unreachable

@@ -607,6 +607,32 @@ fn known_conditions_follow_the_arm_and_wrist_types() {
     assert!(c.known.contains(&Condition::WristAligned), "{c:?}");
 }
 
+/// Cylindrical II with the ERRATA's closed-form determinant as `det_unchecked` (a few tens of
+/// nanoseconds, like generated code): isolates the scan's own per-point overhead in the timing
+/// test below. Everything else is the interpreter's.
+struct ClosedFormCyl2(DhRobot);
+
+impl Kinematics for ClosedFormCyl2 {
+    fn model(&self) -> &RobotModel {
+        self.0.model()
+    }
+    fn fk_unchecked(&self, q: &[f64]) -> Matrix4<f64> {
+        self.0.fk_unchecked(q)
+    }
+    fn jacobian_unchecked(&self, q: &[f64], out: &mut [f64]) {
+        self.0.jacobian_unchecked(q, out)
+    }
+    fn det_unchecked(&self, q: &[f64]) -> f64 {
+        det_cyl2(q)
+    }
+    fn forearm_unchecked(&self, q: &[f64]) -> Option<Matrix4<f64>> {
+        self.0.forearm_unchecked(q)
+    }
+    fn wrist_unchecked(&self, q: &[f64]) -> Option<Matrix4<f64>> {
+        self.0.wrist_unchecked(q)
+    }
+}
+
 /// Timing of the paper's cylindrical grid (360 × 101 × 101 ≈ 3.7 M determinants) with the
 /// interpreter, reported not asserted. Run with
 /// `cargo test --release -p kinematics --test singularity -- --ignored --nocapture`.
@@ -643,5 +669,24 @@ fn timing_paper_cylindrical_grid_interpreter() {
         }
         let dt1 = t.elapsed().as_secs_f64();
         println!("  plain serial loop of det_unchecked: {dt1:.3} s (checksum {acc:.3})");
+    }
+    let fast = ClosedFormCyl2(robot("cylindrical2-duj"));
+    let g = Grid::parse(
+        fast.model(),
+        "theta=0:359:1,theta5=-50:50:1,theta6=-50:50:1",
+        "h=0.5,r=0.2,theta4=0",
+        AngleUnit::Degrees,
+    )
+    .unwrap();
+    let dynr: &dyn Kinematics = &fast;
+    for _ in 0..3 {
+        let t = std::time::Instant::now();
+        let res = run(dynr, &g, &ScanOptions::default());
+        println!(
+            "closed-form cyl2 det through the scan: {} points in {:.3} s (min |det| {:.4})",
+            res.points,
+            t.elapsed().as_secs_f64(),
+            res.min.unwrap().value.abs()
+        );
     }
 }

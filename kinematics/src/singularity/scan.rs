@@ -45,6 +45,10 @@ use super::measure::{Evaluator, Measure, MeasureError};
 use crate::robot::Kinematics;
 
 /// Bins of the `log10 |m|` histogram: `bins` equal bins over `[log10_min, log10_max)`.
+///
+/// Precisely, bin `b` counts the values with `E_b <= |m| < E_{b+1}`, where the linear edges
+/// `E_b = 10^edge(b)` are computed once with `f64::powf` ([`HistogramSpec::linear_edge`]);
+/// non-zero values below `E_0` are the underflow, values at or above `E_bins` the overflow.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct HistogramSpec {
     /// Lower edge of the first bin (log10 of the measure's unit).
@@ -77,9 +81,15 @@ impl HistogramSpec {
         Ok(())
     }
 
-    /// Lower edge (log10) of bin `b`.
+    /// Lower edge (log10) of bin `b` (`b = bins` gives the upper edge of the last bin).
     pub fn edge(&self, b: u32) -> f64 {
         self.log10_min + (self.log10_max - self.log10_min) * b as f64 / self.bins as f64
+    }
+
+    /// Lower edge of bin `b` in the measure's unit: `10^edge(b)`, the value the bins compare
+    /// against.
+    pub fn linear_edge(&self, b: u32) -> f64 {
+        10f64.powf(self.edge(b))
     }
 }
 
@@ -299,11 +309,13 @@ impl PartialEq for Key {
 }
 impl Eq for Key {}
 impl PartialOrd for Key {
+    #[inline]
     fn partial_cmp(&self, other: &Self) -> Option<Ordering> {
         Some(self.cmp(other))
     }
 }
 impl Ord for Key {
+    #[inline]
     fn cmp(&self, other: &Self) -> Ordering {
         self.value
             .total_cmp(&other.value)
@@ -418,21 +430,50 @@ struct Acc {
     hist_over: u64,
 }
 
+/// Bin lookup without a `log10` per point: a bit-level estimate of `log10 x` (low by at most
+/// 0.027), then exact comparisons against the linear edges.
 struct HistBins {
     lo: f64,
-    hi: f64,
     inv_width: f64,
-    last: usize,
+    bins: i64,
+    /// `E_0 ..= E_bins`.
+    edges: Vec<f64>,
 }
 
 impl HistBins {
     fn new(s: &HistogramSpec) -> Self {
         HistBins {
             lo: s.log10_min,
-            hi: s.log10_max,
             inv_width: s.bins as f64 / (s.log10_max - s.log10_min),
-            last: s.bins as usize - 1,
+            bins: s.bins as i64,
+            edges: (0..=s.bins).map(|b| s.linear_edge(b)).collect(),
         }
+    }
+
+    /// `-1` for underflow, `bins` for overflow, else the bin of `x` (`x > 0`, finite).
+    #[inline]
+    fn bin(&self, x: f64) -> i64 {
+        let bits = x.to_bits();
+        let exponent = ((bits >> 52) & 0x7ff) as f64 - 1023.0;
+        let fraction = (bits & ((1u64 << 52) - 1)) as f64 * (1.0 / (1u64 << 52) as f64);
+        // log2(1 + f) ≈ f, low by at most 0.0861 (0.026 in log10).
+        let approx = (exponent + fraction) * std::f64::consts::LOG10_2;
+        // Truncation instead of floor: off by at most one more, which the loops fix.
+        let guess = (approx - self.lo) * self.inv_width;
+        let mut b = if guess < -1.0 {
+            -1
+        } else if guess > self.bins as f64 {
+            self.bins
+        } else {
+            guess as i64
+        };
+        while b >= 0 && x < self.edges[b as usize] {
+            b -= 1;
+        }
+        while b < self.bins && x >= self.edges[(b + 1) as usize] {
+            b += 1;
+        }
+        b
     }
 }
 
@@ -468,7 +509,11 @@ impl Acc {
             index,
             extra: 0,
         };
-        if self.min.is_none_or(|(k, _)| key < k) {
+        // On finite values ≥ +0 the plain comparisons agree with `Key`'s total order.
+        if self
+            .min
+            .is_none_or(|(k, _)| abs < k.value || (abs == k.value && index < k.index))
+        {
             self.min = Some((key, v));
         }
         // Largest |m|, ties to the lowest index.
@@ -485,14 +530,13 @@ impl Acc {
         if abs == 0.0 {
             self.hist_zero += 1;
         } else {
-            let l = abs.log10();
-            if l < bins.lo {
+            let b = bins.bin(abs);
+            if b < 0 {
                 self.hist_under += 1;
-            } else if l >= bins.hi {
+            } else if b >= bins.bins {
                 self.hist_over += 1;
             } else {
-                let b = (((l - bins.lo) * bins.inv_width) as usize).min(bins.last);
-                self.hist[b] += 1;
+                self.hist[b as usize] += 1;
             }
         }
     }
@@ -1095,6 +1139,64 @@ mod tests {
                 );
             } else {
                 reference = Some(res);
+            }
+        }
+    }
+
+    #[test]
+    fn histogram_bins_match_the_edge_definition() {
+        let mut x = 0x1234_5678_u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            x
+        };
+        for spec in [
+            HistogramSpec::default(),
+            HistogramSpec {
+                log10_min: -3.3,
+                log10_max: 2.9,
+                bins: 7,
+            },
+            HistogramSpec {
+                log10_min: -300.0,
+                log10_max: 300.0,
+                bins: 1,
+            },
+        ] {
+            let bins = HistBins::new(&spec);
+            let reference = |v: f64| -> i64 {
+                let e: Vec<f64> = (0..=spec.bins).map(|b| spec.linear_edge(b)).collect();
+                if v < e[0] {
+                    -1
+                } else {
+                    (0..spec.bins as usize)
+                        .find(|&b| v < e[b + 1])
+                        .map_or(spec.bins as i64, |b| b as i64)
+                }
+            };
+            let mut values: Vec<f64> = (0..=spec.bins)
+                .flat_map(|b| {
+                    let e = spec.linear_edge(b);
+                    [
+                        e,
+                        f64::from_bits(e.to_bits() - 1),
+                        f64::from_bits(e.to_bits() + 1),
+                    ]
+                })
+                .collect();
+            values.extend([f64::MIN_POSITIVE, 5e-324, f64::MAX, 1.0, 0.2]);
+            for _ in 0..20000 {
+                // Random positive finite doubles over the whole exponent range.
+                let v = f64::from_bits(next() >> 2);
+                if v.is_finite() && v > 0.0 {
+                    values.push(v);
+                }
+                values.push(10f64.powf(-20.0 + 26.0 * (next() >> 11) as f64 / (1u64 << 53) as f64));
+            }
+            for v in values {
+                assert_eq!(bins.bin(v), reference(v), "{v:e} in {spec:?}");
             }
         }
     }

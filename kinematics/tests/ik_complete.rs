@@ -1,6 +1,25 @@
-//! Completeness of `ik::complete` against independent data and an independent solver.
+//! Completeness of `ik::complete` (all real solutions of the DUJ manipulators) against
+//! independent references:
+//! - the shared reference data `tests/data/paper-robots.json` (`ik_cases`: every real solution
+//!   found by an independent 2000-start Levenberg–Marquardt plus reduced solvers);
+//! - an independent many-start Levenberg–Marquardt on the full 6-equation system
+//!   (`ik::numeric::many_start`), on random poses, poses with the wrist centre near the first
+//!   joint axis and poses near the outer workspace boundary;
+//! - the paper's closed forms (Eq. 8, Eqs. 9–10) for the Cartesian and Cylindrical II arms;
+//! - the ERRATA's count distribution for the articulated arm.
+//!
+//! The default tests keep to a few seconds in the debug profile; the `#[ignore]`d ones run
+//! the same checks on 1000 poses (`cargo test --release -p kinematics --test ik_complete --
+//! --ignored --nocapture`).
 
-use kinematics::ik::complete;
+use std::collections::BTreeMap;
+use std::f64::consts::PI;
+
+use kinematics::ik::complete::{self, BranchStatus, Reduction};
+use kinematics::ik::iterative::{self, IterativeOptions};
+use kinematics::ik::numeric::{self, NumericOptions, SplitMix64};
+use kinematics::ik::{IkError, Method, Solution, closed_form};
+use kinematics::model::JointKind;
 use kinematics::nalgebra::Matrix4;
 use kinematics::{DhRobot, Kinematics};
 
@@ -25,8 +44,53 @@ const PAPER_ROBOTS: [(&str, &str); 5] = [
     ("articulated", "articulated-duj"),
 ];
 
-fn wrapped_distance(robot: &dyn Kinematics, a: &[f64], b: &[f64]) -> f64 {
-    kinematics::ik::numeric::joint_distance(robot, a, b)
+const WRIST_50: f64 = 50.0 * PI / 180.0;
+
+fn dist(robot: &dyn Kinematics, a: &[f64], b: &[f64]) -> f64 {
+    numeric::joint_distance(robot, a, b)
+}
+
+fn contains(robot: &dyn Kinematics, set: &[Solution], q: &[f64], tol: f64) -> bool {
+    set.iter().any(|s| dist(robot, &s.joints, q) < tol)
+}
+
+/// FK error of `q` against `target`, measured here independently of `types::verify`.
+fn fk_error(robot: &dyn Kinematics, q: &[f64], target: &Matrix4<f64>) -> f64 {
+    let t = robot.fk(q).unwrap();
+    (t - target).abs().max()
+}
+
+/// The checks every complete answer must pass: FK closes, distinct, the method recorded.
+fn check_set(robot: &dyn Kinematics, set: &[Solution], target: &Matrix4<f64>) {
+    for s in set {
+        assert!(s.method == Method::Complete || s.method == Method::ClosedForm);
+        let e = fk_error(robot, &s.joints, target);
+        assert!(
+            e < 1e-9,
+            "{}: FK error {e} for {:?}",
+            robot.name(),
+            s.joints
+        );
+        assert!(s.position_error <= 1e-9 && s.orientation_error <= 1e-9);
+    }
+    for (i, a) in set.iter().enumerate() {
+        for b in &set[i + 1..] {
+            assert!(
+                dist(robot, &a.joints, &b.joints) > 1e-6,
+                "duplicate solution"
+            );
+        }
+    }
+}
+
+fn pose_of(v: &serde_json::Value) -> Matrix4<f64> {
+    let mut pose = Matrix4::zeros();
+    for i in 0..4 {
+        for j in 0..4 {
+            pose[(i, j)] = v[i][j].as_f64().unwrap();
+        }
+    }
+    pose
 }
 
 #[test]
@@ -34,17 +98,13 @@ fn reference_ik_cases_are_matched_exactly() {
     let data = reference();
     for (key, name) in PAPER_ROBOTS {
         let r = robot(name);
-        for case in data["manipulators"][key]["ik_cases"].as_array().unwrap() {
-            let t = &case["T_B_H"];
-            let mut pose = Matrix4::zeros();
-            for i in 0..4 {
-                for j in 0..4 {
-                    pose[(i, j)] = t[i][j].as_f64().unwrap();
-                }
-            }
-            let t0 = std::time::Instant::now();
+        let cases = data["manipulators"][key]["ik_cases"].as_array().unwrap();
+        assert!(!cases.is_empty());
+        for case in cases {
+            let pose = pose_of(&case["T_B_H"]);
             let res = complete::solve_all_detailed(&r, &pose).unwrap();
-            let el = t0.elapsed();
+            assert!(res.certified, "{name}: not certified");
+            check_set(&r, &res.solutions, &pose);
             let expected: Vec<Vec<f64>> = case["solutions"]
                 .as_array()
                 .unwrap()
@@ -58,25 +118,479 @@ fn reference_ik_cases_are_matched_exactly() {
                         .collect()
                 })
                 .collect();
-            eprintln!(
-                "{name}: expected {} got {} ({:?}, certified {}, boxes {}, unresolved {}) {:?}",
+            assert_eq!(
                 expected.len(),
-                res.solutions.len(),
-                res.reduction,
-                res.certified,
-                res.boxes,
-                res.unresolved_boxes,
-                el
+                case["n_solutions"].as_u64().unwrap() as usize
             );
             for e in &expected {
                 assert!(
-                    res.solutions
-                        .iter()
-                        .any(|s| wrapped_distance(&r, &s.joints, e) < 1e-6),
+                    contains(&r, &res.solutions, e, 1e-6),
                     "{name}: missing {e:?}"
                 );
             }
-            assert_eq!(res.solutions.len(), expected.len(), "{name}");
+            // No extra solutions: every one we return closes FK (checked above), and the
+            // reference lists every real one, so the counts agree.
+            assert_eq!(res.solutions.len(), expected.len(), "{name}: count");
+            let generating: Vec<f64> = case["generating_q"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect();
+            assert!(contains(&r, &res.solutions, &generating, 1e-6));
         }
     }
+}
+
+/// Which pose family to draw.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Family {
+    /// Random joints, wrist θ5, θ6 within ±50°, prismatic `r` in [0.2, 1.2] m.
+    Random,
+    /// The forearm origin (wrist centre) within 0.05 m of the first joint axis.
+    NearAxis,
+    /// The articulated elbow within 0.03 rad of straight: the forearm origin within about
+    /// 0.1 mm of the outer boundary, the hand up to L beyond it.
+    NearBoundary,
+}
+
+/// A configuration of `robot` from `family` (reference joint order of the paper robots).
+fn sample(name: &str, family: Family, rng: &mut SplitMix64) -> Vec<f64> {
+    let wrist = |rng: &mut SplitMix64| {
+        [
+            rng.uniform(-PI, PI),
+            rng.uniform(-WRIST_50, WRIST_50),
+            rng.uniform(-WRIST_50, WRIST_50),
+        ]
+    };
+    let arm: [f64; 3] = match (name, family) {
+        ("cartesian-duj", _) => [
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-1.0, 1.0),
+        ],
+        ("cylindrical1-duj" | "cylindrical2-duj", Family::NearAxis) => [
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-PI, PI),
+            rng.uniform(0.0, 0.05),
+        ],
+        ("cylindrical1-duj" | "cylindrical2-duj", _) => [
+            rng.uniform(-1.0, 1.0),
+            rng.uniform(-PI, PI),
+            rng.uniform(0.2, 1.2),
+        ],
+        ("spherical-duj", Family::NearAxis) => {
+            // r cos φ <= 0.05.
+            let r = rng.uniform(0.2, 1.2);
+            let c = rng.uniform(-0.05, 0.05) / r;
+            [
+                rng.uniform(-PI, PI),
+                c.acos() * if rng.next_f64() < 0.5 { 1.0 } else { -1.0 },
+                r,
+            ]
+        }
+        ("spherical-duj", _) => [
+            rng.uniform(-PI, PI),
+            rng.uniform(-PI, PI),
+            rng.uniform(0.2, 1.2),
+        ],
+        ("articulated-duj", Family::NearAxis) => loop {
+            // L1 + L2 c2 + L3 c23 = ρ with |ρ| <= 0.05.
+            let t2 = rng.uniform(-PI, PI);
+            let rho = rng.uniform(-0.05, 0.05);
+            let c23 = (rho - 0.2 - t2.cos()) / 0.8;
+            if c23.abs() <= 1.0 {
+                let t23 = c23.acos() * if rng.next_f64() < 0.5 { 1.0 } else { -1.0 };
+                break [rng.uniform(-PI, PI), t2, t23 - t2];
+            }
+        },
+        ("articulated-duj", Family::NearBoundary) => [
+            rng.uniform(-PI, PI),
+            rng.uniform(-PI, PI),
+            rng.uniform(-0.03, 0.03),
+        ],
+        ("articulated-duj", Family::Random) => [
+            rng.uniform(-PI, PI),
+            rng.uniform(-PI, PI),
+            rng.uniform(-PI, PI),
+        ],
+        _ => panic!("no sampler for {name}"),
+    };
+    let w = wrist(rng);
+    vec![arm[0], arm[1], arm[2], w[0], w[1], w[2]]
+}
+
+/// Tallies of one completeness run.
+#[derive(Default, Debug)]
+struct Tally {
+    poses: usize,
+    complete_solutions: usize,
+    lm_solutions: usize,
+    /// Solutions LM found that the complete solver did not (must stay 0).
+    complete_missed: usize,
+    /// Solutions the complete solver found that LM did not (LM is not complete).
+    lm_missed: usize,
+    uncertified: usize,
+    iterative_missed_poses: usize,
+    iterative_missed_solutions: usize,
+    iterative_found_nothing: usize,
+    certificate_holds: usize,
+}
+
+fn completeness_run(name: &str, family: Family, poses: usize, starts: usize, seed: u64) -> Tally {
+    let r = robot(name);
+    let mut rng = SplitMix64::new(seed);
+    let lm = NumericOptions {
+        max_iterations: 40,
+        ..NumericOptions::default()
+    };
+    let mut tally = Tally::default();
+    for k in 0..poses {
+        let q = sample(name, family, &mut rng);
+        let t = r.fk(&q).unwrap();
+        let res = complete::solve_all_detailed(&r, &t).unwrap();
+        check_set(&r, &res.solutions, &t);
+        assert!(
+            contains(&r, &res.solutions, &q, 1e-6),
+            "{name} {family:?}: the generating configuration {q:?} is missing"
+        );
+        tally.poses += 1;
+        tally.complete_solutions += res.solutions.len();
+        if !res.certified {
+            tally.uncertified += 1;
+        }
+        let found = numeric::many_start(&r, &t, starts, seed ^ (k as u64 * 7919), &lm);
+        tally.lm_solutions += found.len();
+        for s in &found {
+            if !contains(&r, &res.solutions, &s.joints, 1e-6) {
+                tally.complete_missed += 1;
+                eprintln!(
+                    "{name} {family:?}: complete solver missed {:?} (pose from {q:?})",
+                    s.joints
+                );
+            }
+        }
+        tally.lm_missed += res
+            .solutions
+            .iter()
+            .filter(|s| !contains(&r, &found, &s.joints, 1e-6))
+            .count();
+
+        // The paper's iterative method (A's implementation) against the complete set.
+        let it = iterative::iterate(&r, &t, &IterativeOptions::default())
+            .unwrap()
+            .solutions();
+        for s in &it {
+            assert!(fk_error(&r, &s.joints, &t) < 1e-9);
+            assert!(
+                contains(&r, &res.solutions, &s.joints, 1e-6),
+                "{name} {family:?}: iterative solution {:?} not in the complete set",
+                s.joints
+            );
+        }
+        let missed = res
+            .solutions
+            .iter()
+            .filter(|s| !contains(&r, &it, &s.joints, 1e-6))
+            .count();
+        if missed > 0 {
+            tally.iterative_missed_poses += 1;
+            tally.iterative_missed_solutions += missed;
+        }
+        if it.is_empty() && !res.solutions.is_empty() {
+            tally.iterative_found_nothing += 1;
+        }
+        // The certificate is sound: when it holds, the count is exact and the iterative
+        // method found them all.
+        let cert = complete::fast_path_certificate(&r, &t).unwrap();
+        if cert.holds {
+            tally.certificate_holds += 1;
+            assert_eq!(
+                cert.solutions,
+                Some(res.solutions.len()),
+                "{name} {family:?}: certificate count for q = {q:?}: {}",
+                cert.reason
+            );
+            assert_eq!(
+                missed, 0,
+                "{name} {family:?}: certified, yet iterative missed"
+            );
+        }
+    }
+    eprintln!("{name} {family:?}: {tally:?}");
+    assert_eq!(tally.complete_missed, 0, "{name} {family:?}: {tally:?}");
+    tally
+}
+
+#[test]
+fn complete_vs_many_start_random_poses() {
+    for name in ["cylindrical1-duj", "spherical-duj", "articulated-duj"] {
+        let t = completeness_run(name, Family::Random, 3, 80, 101);
+        assert!(t.lm_solutions > 0);
+    }
+}
+
+#[test]
+fn complete_vs_many_start_near_first_axis() {
+    for name in ["cylindrical1-duj", "spherical-duj", "articulated-duj"] {
+        completeness_run(name, Family::NearAxis, 3, 80, 202);
+    }
+}
+
+#[test]
+fn complete_vs_many_start_near_outer_boundary() {
+    completeness_run("articulated-duj", Family::NearBoundary, 6, 80, 303);
+}
+
+#[test]
+fn cartesian_and_cylindrical2_match_their_closed_forms() {
+    for (name, f) in [
+        (
+            "cartesian-duj",
+            closed_form::cartesian_duj as fn(&dyn Kinematics, &Matrix4<f64>) -> _,
+        ),
+        ("cylindrical2-duj", closed_form::cylindrical2_duj),
+    ] {
+        let r = robot(name);
+        let mut rng = SplitMix64::new(404);
+        for _ in 0..40 {
+            let q = sample(name, Family::Random, &mut rng);
+            let t = r.fk(&q).unwrap();
+            let res = complete::solve_all_detailed(&r, &t).unwrap();
+            assert_eq!(res.reduction, Reduction::Explicit);
+            check_set(&r, &res.solutions, &t);
+            let closed: Vec<Solution> = f(&r, &t).unwrap();
+            assert_eq!(
+                res.solutions.len(),
+                4,
+                "{name}: Table 1 / ERRATA: 4 in every pose"
+            );
+            assert_eq!(closed.len(), 4);
+            for s in &closed {
+                assert!(contains(&r, &res.solutions, &s.joints, 1e-9), "{name}");
+            }
+            let cert = complete::fast_path_certificate(&r, &t).unwrap();
+            assert!(cert.holds && cert.solutions == Some(4), "{name}: {cert:?}");
+        }
+        // And against many-start LM on a few poses.
+        completeness_run(name, Family::Random, 2, 60, 405);
+    }
+}
+
+#[test]
+fn articulated_count_distribution_matches_errata() {
+    // ERRATA, 1000 random articulated poses: 16 solutions in 65%, 12 in 14%, 8 in 12%,
+    // 4 in 8%, 20 or 24 in 1.1%.
+    let r = robot("articulated-duj");
+    let mut rng = SplitMix64::new(505);
+    let n = 240;
+    let mut hist: BTreeMap<usize, usize> = BTreeMap::new();
+    for _ in 0..n {
+        let q = sample("articulated-duj", Family::Random, &mut rng);
+        let t = r.fk(&q).unwrap();
+        let res = complete::solve_all_detailed(&r, &t).unwrap();
+        assert!(contains(&r, &res.solutions, &q, 1e-6));
+        assert!(res.solutions.len() % 4 == 0 || !res.certified, "{q:?}");
+        *hist.entry(res.solutions.len()).or_default() += 1;
+    }
+    let share = |k: &[usize]| {
+        k.iter()
+            .map(|c| hist.get(c).copied().unwrap_or(0))
+            .sum::<usize>() as f64
+            / n as f64
+    };
+    eprintln!("articulated count distribution over {n} poses: {hist:?}");
+    // Binomial standard error at n = 240 is about 3 points; allow about 3 of them.
+    assert!((share(&[16]) - 0.65).abs() < 0.10, "{hist:?}");
+    assert!((share(&[12]) - 0.14).abs() < 0.08, "{hist:?}");
+    assert!((share(&[8]) - 0.12).abs() < 0.07, "{hist:?}");
+    assert!((share(&[4]) - 0.08).abs() < 0.06, "{hist:?}");
+    assert!(share(&[20, 24]) < 0.05, "{hist:?}");
+    let odd: usize = hist
+        .iter()
+        .filter(|(k, _)| ![4, 8, 12, 16, 20, 24].contains(k))
+        .map(|(_, v)| v)
+        .sum();
+    assert_eq!(odd, 0, "{hist:?}");
+}
+
+#[test]
+fn zero_offset_and_spherical_wrists_use_the_complete_closed_form() {
+    for name in [
+        "cartesian-duj-zero-offset",
+        "cylindrical1-duj-zero-offset",
+        "spherical-duj-zero-offset",
+        "articulated-duj-zero-offset",
+        "puma560",
+    ] {
+        let r = robot(name);
+        let mut rng = SplitMix64::new(606);
+        for _ in 0..5 {
+            let q: Vec<f64> = r
+                .model()
+                .joints
+                .iter()
+                .map(|j| match j.kind {
+                    JointKind::Prismatic => rng.uniform(0.2, 1.0),
+                    JointKind::Revolute => rng.uniform(-1.2, 1.2),
+                })
+                .collect();
+            let t = r.fk(&q).unwrap();
+            let res = complete::solve_all_detailed(&r, &t).unwrap();
+            assert_eq!(res.reduction, Reduction::Decoupled);
+            check_set(&r, &res.solutions, &t);
+            assert!(contains(&r, &res.solutions, &q, 1e-6), "{name}");
+            if name == "puma560" {
+                // Craig §4.7: 8 solutions for a generic reachable PUMA pose.
+                assert_eq!(res.solutions.len(), 8);
+            }
+            let cert = complete::fast_path_certificate(&r, &t).unwrap();
+            assert!(cert.holds && cert.solutions.is_none());
+        }
+    }
+}
+
+#[test]
+fn certificate_fails_where_the_iteration_is_not_provably_complete() {
+    let r = robot("articulated-duj");
+    // Wrist centre 1 cm from the first axis.
+    let q = [0.3, 1.2, 0.0, 0.1, 0.2, 0.3];
+    let c23 = (0.01 - 0.2 - 1.2f64.cos()) / 0.8;
+    let q = [q[0], q[1], c23.acos() - q[1], q[3], q[4], q[5]];
+    let t = r.fk(&q).unwrap();
+    let cert = complete::fast_path_certificate(&r, &t).unwrap();
+    assert!(!cert.holds, "{cert:?}");
+    assert!(cert.branches.contains(&BranchStatus::Inconclusive));
+    // A typical mid-workspace pose is certified, with the ERRATA's typical count.
+    let q = [0.4, 0.3, 1.6, 0.3, 0.2, -0.1];
+    let t = r.fk(&q).unwrap();
+    let cert = complete::fast_path_certificate(&r, &t).unwrap();
+    let res = complete::solve_all(&r, &t).unwrap();
+    assert!(cert.holds, "{cert:?}");
+    assert_eq!(cert.solutions, Some(res.len()));
+}
+
+#[test]
+fn unreachable_and_bad_input_are_typed_errors() {
+    let r = robot("articulated-duj");
+    // Far beyond the reach L1 + L2 + L3 + L = 2.041 m.
+    let mut t = Matrix4::identity();
+    t[(0, 3)] = 3.0;
+    match complete::solve_all(&r, &t) {
+        Err(IkError::Unreachable { .. }) => {}
+        other => panic!("expected Unreachable, got {other:?}"),
+    }
+    let detailed = complete::solve_all_detailed(&r, &t).unwrap();
+    assert!(detailed.solutions.is_empty() && detailed.certified);
+
+    let mut nan = Matrix4::identity();
+    nan[(2, 3)] = f64::NAN;
+    assert!(matches!(
+        complete::solve_all(&r, &nan),
+        Err(IkError::NonFinitePose { .. })
+    ));
+    let mut skew = Matrix4::identity();
+    skew[(0, 1)] = 0.1;
+    assert!(matches!(
+        complete::solve_all(&r, &skew),
+        Err(IkError::NotARotation { .. })
+    ));
+    assert!(matches!(
+        complete::fast_path_certificate(&r, &skew),
+        Err(IkError::NotARotation { .. })
+    ));
+    // No [ik] section: the complete solver does not apply.
+    let ur5e = robot("ur5e");
+    let t = ur5e.fk(&[0.1; 6]).unwrap();
+    assert!(matches!(
+        complete::solve_all(&ur5e, &t),
+        Err(IkError::Unsupported(_))
+    ));
+}
+
+#[test]
+fn base_and_tool_transforms_are_handled() {
+    let path = format!(
+        "{}/../robots/toml/articulated-duj.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let text = std::fs::read_to_string(path).unwrap();
+    let text = text.replace(
+        "[ik]",
+        "[base]\nxyz = [0.3, -0.2, 0.5]\nrpy = [10, -20, 30]\n\n[tool]\nxyz = [0.0, 0.05, 0.12]\nrpy = [0, 15, 0]\n\n[ik]",
+    );
+    let r = DhRobot::from_toml(&text, "articulated-duj-base-tool.toml").unwrap();
+    assert!(r.model().base.is_some() && r.model().tool.is_some());
+    let mut rng = SplitMix64::new(707);
+    for _ in 0..4 {
+        let q = sample("articulated-duj", Family::Random, &mut rng);
+        let t = r.fk(&q).unwrap();
+        let res = complete::solve_all_detailed(&r, &t).unwrap();
+        check_set(&r, &res.solutions, &t);
+        assert!(contains(&r, &res.solutions, &q, 1e-6));
+        let found = numeric::many_start(&r, &t, 60, 9, &NumericOptions::default());
+        for s in &found {
+            assert!(
+                contains(&r, &res.solutions, &s.joints, 1e-6),
+                "missed {:?}",
+                s.joints
+            );
+        }
+    }
+}
+
+/// The full-size version: 1000 poses per family and robot, 300 LM starts each. Run in release.
+#[test]
+#[ignore]
+fn complete_vs_many_start_1000_poses() {
+    for (name, families) in [
+        ("cylindrical1-duj", &[Family::Random, Family::NearAxis][..]),
+        ("spherical-duj", &[Family::Random, Family::NearAxis][..]),
+        (
+            "articulated-duj",
+            &[Family::Random, Family::NearAxis, Family::NearBoundary][..],
+        ),
+    ] {
+        for &family in families {
+            let t = completeness_run(name, family, 1000, 300, 808);
+            eprintln!(
+                "SUMMARY {name} {family:?}: poses {}, complete {} solutions, LM {} (LM missed {}), complete missed {}, uncertified {}, iterative missed ≥1 in {} poses ({} solutions), found nothing in {}, certificate held in {}",
+                t.poses,
+                t.complete_solutions,
+                t.lm_solutions,
+                t.lm_missed,
+                t.complete_missed,
+                t.uncertified,
+                t.iterative_missed_poses,
+                t.iterative_missed_solutions,
+                t.iterative_found_nothing,
+                t.certificate_holds
+            );
+        }
+    }
+}
+
+/// Count distribution and timing of the complete solver over 1000 articulated poses.
+#[test]
+#[ignore]
+fn articulated_count_distribution_1000_poses() {
+    let r = robot("articulated-duj");
+    let mut rng = SplitMix64::new(909);
+    let mut hist: BTreeMap<usize, usize> = BTreeMap::new();
+    let mut times = Vec::new();
+    let mut uncertified = 0;
+    for _ in 0..1000 {
+        let q = sample("articulated-duj", Family::Random, &mut rng);
+        let t = r.fk(&q).unwrap();
+        let t0 = std::time::Instant::now();
+        let res = complete::solve_all_detailed(&r, &t).unwrap();
+        times.push(t0.elapsed().as_secs_f64() * 1e6);
+        uncertified += usize::from(!res.certified);
+        *hist.entry(res.solutions.len()).or_default() += 1;
+    }
+    times.sort_by(f64::total_cmp);
+    eprintln!(
+        "SUMMARY articulated counts {hist:?}, uncertified {uncertified}; solve time median {:.0} µs, p99 {:.0} µs, max {:.0} µs",
+        times[500], times[990], times[999]
+    );
 }

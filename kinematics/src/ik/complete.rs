@@ -105,7 +105,7 @@ pub const MIN_C5C6: f64 = 1e-6;
 
 /// Width (radians) below which an undecided box of the articulated subdivision is no longer
 /// split but handed to Newton (see the module docs).
-pub const MIN_BOX_WIDTH: f64 = 1e-9;
+pub const MIN_BOX_WIDTH: f64 = 1e-11;
 
 /// Cap on boxes per offset class of the articulated subdivision; hitting it makes the result
 /// uncertified (it has never been reached on the paper's robots).
@@ -796,7 +796,10 @@ fn finish(
                 if let Ok(p) = numeric::solve(robot, &setup.target, &q, &polish) {
                     let better = p.position_error + p.orientation_error
                         < s.position_error + s.orientation_error;
-                    if better && numeric::joint_distance(robot, &p.joints, &s.joints) < 1e-6 {
+                    // Near the wrist singularity the closed-form wrist angles can be off by
+                    // more than 1e-6 rad; the polished point is FK-verified below, and a jump
+                    // to another solution is caught by the dedupe.
+                    if better && numeric::joint_distance(robot, &p.joints, &s.joints) < 1e-3 {
                         s = verify(
                             robot,
                             &setup.target,
@@ -1008,6 +1011,11 @@ enum BoxFate {
 }
 
 fn krawczyk(art: &Art, x: &Box2) -> BoxFate {
+    // Cheap exclusion first (values only), then values and interval Jacobian.
+    let ([f1, f2], n) = art.residual(x[0], x[1]);
+    if n.hi < 2.0 * MIN_C5C6 || !f1.contains_zero() || !f2.contains_zero() {
+        return BoxFate::Excluded;
+    }
     let ([f1, f2], n) = art.residual(Dual::var(x[0], 0), Dual::var(x[1], 1));
     if n.v.hi < 2.0 * MIN_C5C6 {
         // Entirely inside the excluded wrist-singular neighbourhood.
@@ -1078,6 +1086,7 @@ fn articulated(setup: &Setup<'_>, stats: &mut CompleteSolve) -> Result<Vec<Candi
     // A generic window of the torus, so no root sits on the cut at ±π by symmetry.
     const SHIFT: [f64; 2] = [0.123_456_789, -0.234_567_891];
     const GRID: usize = 8;
+    const PSI_GRID: usize = 16;
     let mut out = Vec::new();
     let mut certified = true;
     for sigma in [1.0, -1.0] {
@@ -1090,12 +1099,28 @@ fn articulated(setup: &Setup<'_>, stats: &mut CompleteSolve) -> Result<Vec<Candi
             l3,
         };
         let mut stack: Vec<Box2> = Vec::new();
-        let step = 2.0 * PI / GRID as f64;
-        for i in 0..GRID {
-            for j in 0..GRID {
+        // θ1 can only lie where |e⊥·P| ≤ L (|g1 − e⊥·P| = L |e⊥·ŷ|/N ≤ L because
+        // e⊥·ŷ = e⊥·(ẑ_F + ŷ)): two arcs of half-width asin(L/ρ) around the azimuth of P and
+        // its opposite, or the whole circle when P is within L of the first axis.
+        let rho = setup.p.x.hypot(setup.p.y);
+        let mut theta_ranges: Vec<(f64, f64)> = Vec::new();
+        if rho > setup.l * (1.0 + 1e-6) {
+            let alpha = setup.p.y.atan2(setup.p.x);
+            let beta = (setup.l / rho).min(1.0).asin() + 1e-9;
+            theta_ranges.push((alpha - beta, alpha + beta));
+            theta_ranges.push((alpha + PI - beta, alpha + PI + beta));
+        } else {
+            let step = 2.0 * PI / GRID as f64;
+            for i in 0..GRID {
                 let a = -PI + SHIFT[0] + step * i as f64;
+                theta_ranges.push((a, a + step));
+            }
+        }
+        let step = 2.0 * PI / PSI_GRID as f64;
+        for &(a0, a1) in &theta_ranges {
+            for j in 0..PSI_GRID {
                 let b = -PI + SHIFT[1] + step * j as f64;
-                stack.push([Iv::new(a, a + step), Iv::new(b, b + step)]);
+                stack.push([Iv::new(a0, a1), Iv::new(b, b + step)]);
             }
         }
         let mut roots: Vec<Vector2<f64>> = Vec::new();
@@ -1292,4 +1317,293 @@ pub fn solve_all(robot: &dyn Kinematics, target: &Matrix4<f64>) -> Result<Vec<So
         });
     }
     Ok(s.solutions)
+}
+
+// ---------------------------------------------------------------------------------------
+// Fast-path certificate.
+// ---------------------------------------------------------------------------------------
+
+/// What [`fast_path_certificate`] proved about one arm branch (the branch indices of
+/// [`crate::ik::arm`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum BranchStatus {
+    /// The branch is regular on the whole ball `|W − P| ≤ L` and its fixed-point map is a
+    /// contraction with Lipschitz bound `kappa < 1`: exactly one solution per offset class
+    /// (× the two wrist twins), and the iteration converges to it from the zero-offset guess.
+    Contracting {
+        /// Upper bound on the Lipschitz constant of `W ↦ P − σ L n(ẑ_F(arm_b(W)))`.
+        kappa: f64,
+    },
+    /// No configuration of this branch reaches any point of the ball: no solutions.
+    Unreachable,
+    /// Neither could be shown (near an arm singularity, the workspace boundary, the first
+    /// axis or the wrist singularity): use the complete solver.
+    Inconclusive,
+}
+
+/// A cheap sufficient condition under which the paper's iterative method (bisector form, one
+/// run per arm branch and offset class from the zero-offset guess) finds **every** real
+/// solution; see the module docs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FastPathCertificate {
+    /// Whether the condition holds (every branch contracting or unreachable).
+    pub holds: bool,
+    /// The exact number of real solutions when `holds` (4 per contracting branch); `None` if
+    /// the certificate does not hold or the wrist decouples (zero offset: the closed form is
+    /// complete and its count is whatever it returns).
+    pub solutions: Option<usize>,
+    /// Per arm branch, in branch order.
+    pub branches: Vec<BranchStatus>,
+    /// Why it holds or fails, with numbers.
+    pub reason: String,
+}
+
+/// Tests the contraction certificate for `target` (`T_base_last`, metres): costs a few dozen
+/// flops, no FK. When it holds, every solution is the unique fixed point of one (arm branch,
+/// offset class) pair, so a driver may return the iterative method's solutions as complete
+/// after checking it found [`FastPathCertificate::solutions`] of them.
+///
+/// Errors: a bad pose; [`IkError::Unsupported`] as [`solve_all_detailed`].
+pub fn fast_path_certificate(
+    robot: &dyn Kinematics,
+    target: &Matrix4<f64>,
+) -> Result<FastPathCertificate, IkError> {
+    validate_pose(target)?;
+    let setup = Setup::new(robot, target)?;
+    let (p, y, l) = (setup.p, setup.y, setup.l);
+    if l == 0.0 {
+        return Ok(FastPathCertificate {
+            holds: true,
+            solutions: None,
+            branches: Vec::new(),
+            reason:
+                "zero wrist offset: position and orientation decouple, the closed form is complete"
+                    .into(),
+        });
+    }
+    let rho = p.x.hypot(p.y);
+    let rho_min = rho - l;
+    // Lipschitz bound of n∘ẑ_F over the ball, given ẑ_F at P and the bound on ẑ_F's own
+    // Lipschitz constant; None if the wrist singularity may be inside.
+    let kappa = |z0: Vector3<f64>, lip_z: f64| {
+        let n_min = (z0 + y).norm() - l * lip_z;
+        (n_min > 2.0 * MIN_C5C6).then(|| l * lip_z / n_min)
+    };
+    let status = |k: Option<f64>| match k {
+        Some(kappa) if kappa < 1.0 => BranchStatus::Contracting { kappa },
+        _ => BranchStatus::Inconclusive,
+    };
+    let arm = &setup.structure.arm;
+    let mut reason = String::new();
+    let branches = match arm.solver {
+        ArmSolver::Cartesian => vec![status(kappa(Vector3::z(), 0.0))],
+        ArmSolver::Cylindrical2 => {
+            if rho_min > 0.0 {
+                vec![status(kappa(Vector3::z(), 0.0))]
+            } else {
+                reason = format!("wrist centre within L of the first axis (ρ = {rho:.4} m)");
+                vec![BranchStatus::Inconclusive]
+            }
+        }
+        ArmSolver::Cylindrical1 => {
+            if rho_min > 0.0 {
+                let z0 = Vector3::new(p.x / rho, p.y / rho, 0.0);
+                vec![status(kappa(z0, 1.0 / rho_min))]
+            } else {
+                reason = format!("wrist centre within L of the first axis (ρ = {rho:.4} m)");
+                vec![BranchStatus::Inconclusive]
+            }
+        }
+        ArmSolver::Spherical => {
+            let r = p.norm();
+            if rho_min > 0.0 && r > l {
+                let s = status(kappa(p / r, 1.0 / (r - l)));
+                vec![s, s]
+            } else {
+                reason = format!("wrist centre within L of the first axis (ρ = {rho:.4} m)");
+                vec![BranchStatus::Inconclusive; 2]
+            }
+        }
+        ArmSolver::Articulated => {
+            let ArmLengths::Articulated { l1, l2, l3 } = arm.lengths else {
+                return Err(IkError::Unsupported(
+                    "articulated arm without lengths".into(),
+                ));
+            };
+            let mut out = Vec::with_capacity(4);
+            for shoulder in [1.0, -1.0] {
+                let k3 = shoulder * rho - l1;
+                let d0 = k3.hypot(p.z);
+                let (d_lo, d_hi) = (d0 - l, d0 + l);
+                let (inner, outer) = ((l2 - l3).abs(), l2 + l3);
+                if d_lo > outer || d_hi < inner {
+                    out.extend([BranchStatus::Unreachable; 2]);
+                    continue;
+                }
+                if !(rho_min > 0.0 && d_lo > inner && d_hi < outer) {
+                    if reason.is_empty() {
+                        reason = format!(
+                            "shoulder branch {}: the ball |W − P| ≤ L meets an arm singularity (ρ = {rho:.4} m, reach {d0:.4} m in [{inner}, {outer}])",
+                            if shoulder > 0.0 { 0 } else { 1 }
+                        );
+                    }
+                    out.extend([BranchStatus::Inconclusive; 2]);
+                    continue;
+                }
+                let cos_g = |d: f64| (d * d - l2 * l2 - l3 * l3) / (2.0 * l2 * l3);
+                let max_cos2 = cos_g(d_lo).powi(2).max(cos_g(d_hi).powi(2));
+                let sin_min = (1.0 - max_cos2).max(0.0).sqrt();
+                let lip_z = 1.0 / rho_min + 1.0 / (l3 * sin_min);
+                let theta1 = p.y.atan2(p.x)
+                    + if shoulder > 0.0 {
+                        0.0
+                    } else {
+                        std::f64::consts::PI
+                    };
+                let (s1, c1) = theta1.sin_cos();
+                let k = c1 * p.x + s1 * p.y - l1;
+                let m = (k * k + p.z * p.z + l3 * l3 - l2 * l2) / (2.0 * l3);
+                let base = p.z.atan2(k);
+                let delta = (m / k.hypot(p.z)).clamp(-1.0, 1.0).acos();
+                for psi in [base + delta, base - delta] {
+                    let (sp, cp) = psi.sin_cos();
+                    out.push(status(kappa(Vector3::new(c1 * cp, s1 * cp, sp), lip_z)));
+                }
+            }
+            out
+        }
+        ArmSolver::Puma => {
+            return Err(IkError::Unsupported(format!(
+                "fast-path certificate: no reduction for an offset DUJ wrist on the PUMA arm of `{}`",
+                robot.name()
+            )));
+        }
+    };
+    let holds = branches
+        .iter()
+        .all(|b| !matches!(b, BranchStatus::Inconclusive));
+    let contracting = branches
+        .iter()
+        .filter(|b| matches!(b, BranchStatus::Contracting { .. }))
+        .count();
+    let worst = branches
+        .iter()
+        .filter_map(|b| match b {
+            BranchStatus::Contracting { kappa } => Some(*kappa),
+            _ => None,
+        })
+        .fold(0.0, f64::max);
+    if holds {
+        reason = format!(
+            "{contracting} contracting branch(es), largest Lipschitz bound {worst:.3}; the rest unreachable"
+        );
+    } else if reason.is_empty() {
+        reason = "a branch's fixed-point map is not provably contracting (Lipschitz bound >= 1 or the wrist singularity may be inside the ball)".into();
+    }
+    Ok(FastPathCertificate {
+        holds,
+        solutions: holds.then_some(4 * contracting),
+        branches,
+        reason,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interval_operations_enclose_point_results() {
+        let mut seed = 1u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 8.0 - 4.0
+        };
+        for _ in 0..2000 {
+            let (a, b, c, d) = (next(), next(), next(), next());
+            let x = Iv::new(a.min(b), a.max(b));
+            let y = Iv::new(c.min(d), c.max(d));
+            for t in [0.0, 0.3, 0.7, 1.0] {
+                let px = x.lo + t * (x.hi - x.lo);
+                let py = y.hi - t * (y.hi - y.lo);
+                let inside = |i: Iv, v: f64| i.lo <= v && v <= i.hi;
+                assert!(inside(x.add(y), px + py));
+                assert!(inside(x.sub(y), px - py));
+                assert!(inside(x.mul(y), px * py));
+                if !y.contains_zero() {
+                    assert!(inside(x.div(y), px / py));
+                }
+                assert!(inside(x.sqr(), px * px));
+                assert!(inside(x.sin(), px.sin()), "sin {x:?} at {px}");
+                assert!(inside(x.cos(), px.cos()), "cos {x:?} at {px}");
+                if px >= 0.0 {
+                    assert!(inside(x.sqrt(), px.sqrt()));
+                }
+            }
+        }
+        // Extrema inside the interval.
+        assert_eq!(Iv::new(1.0, 2.0).sin().hi, 1.0);
+        assert_eq!(Iv::new(3.0, 3.3).cos().lo, -1.0);
+        assert_eq!(Iv::new(-0.1, 0.1).cos().hi, 1.0);
+    }
+
+    #[test]
+    fn dual_numbers_match_finite_differences() {
+        let art = Art {
+            p: [0.7, -0.4, 0.9],
+            y: [0.36, 0.48, 0.8],
+            sl: 0.041,
+            l1: 0.2,
+            l2: 1.0,
+            l3: 0.8,
+        };
+        let x = Vector2::new(0.4, -1.1);
+        let (_, j) = art.jacobian(x);
+        let h = 1e-6;
+        for k in 0..2 {
+            let mut xp = x;
+            let mut xm = x;
+            xp[k] += h;
+            xm[k] -= h;
+            let fd = (art.value(xp) - art.value(xm)) / (2.0 * h);
+            assert!(
+                (fd - j.column(k)).amax() < 1e-8,
+                "{fd:?} vs {:?}",
+                j.column(k)
+            );
+        }
+        // The interval evaluation encloses the point evaluation on a small box.
+        let b = [Iv::new(0.39, 0.41), Iv::new(-1.11, -1.09)];
+        let (fi, _) = art.residual(Dual::var(b[0], 0), Dual::var(b[1], 1));
+        let fp = art.value(x);
+        for k in 0..2 {
+            assert!(fi[k].v.lo <= fp[k] && fp[k] <= fi[k].v.hi);
+        }
+    }
+
+    #[test]
+    fn polynomial_roots_of_known_polynomials() {
+        // (x − 0.3)(x + 0.5)(x − 0.9)(x² + 1): three simple roots in [−1, 1].
+        let p = poly_mul(
+            &poly_mul(&poly_mul(&[-0.3, 1.0], &[0.5, 1.0]), &[-0.9, 1.0]),
+            &[1.0, 0.0, 1.0],
+        );
+        let r = real_roots(&p, -1.0, 1.0);
+        assert_eq!(r.len(), 3, "{r:?}");
+        for (a, b) in r.iter().zip([-0.5, 0.3, 0.9]) {
+            assert!((a - b).abs() < 1e-14);
+        }
+        // A double root (tangency) is reported: (x − 0.25)² (x + 0.7).
+        let p = poly_mul(&poly_mul(&[-0.25, 1.0], &[-0.25, 1.0]), &[0.7, 1.0]);
+        let r = real_roots(&p, -1.0, 1.0);
+        assert!(r.iter().any(|x| (x - 0.25).abs() < 1e-7), "{r:?}");
+        assert!(r.iter().any(|x| (x + 0.7).abs() < 1e-14), "{r:?}");
+        // Two close simple roots 1e-6 apart are both found.
+        let p = poly_mul(&[-0.4, 1.0], &[-0.400001, 1.0]);
+        assert_eq!(real_roots(&p, -1.0, 1.0).len(), 2);
+        // No real roots.
+        assert!(real_roots(&[1.0, 0.0, 1.0], -1.0, 1.0).is_empty());
+    }
 }

@@ -562,6 +562,7 @@ impl Acc {
 
     fn merge(mut self, other: Acc) -> Acc {
         self.coverage.extend(other.coverage);
+        self.coverage = coalesce(std::mem::take(&mut self.coverage));
         self.points += other.points;
         self.non_finite += other.non_finite;
         if let Some((k, v)) = other.min
@@ -759,7 +760,12 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
                 self.digits[a] = 0;
             }
         }
-        self.acc.coverage.push([lo, hi]);
+        // Coalesce on the fly: a worker usually gets consecutive chunks, so coverage stays
+        // a handful of ranges however many chunks there are.
+        match self.acc.coverage.last_mut() {
+            Some(last) if last[1] == lo => last[1] = hi,
+            _ => self.acc.coverage.push([lo, hi]),
+        }
         self.acc.points += hi - lo;
         true
     }
@@ -1001,9 +1007,18 @@ impl ScanResult {
             || covered != r.points
             || coalesce(r.coverage.clone()) != r.coverage
             || r.coverage.last().is_some_and(|c| c[1] > r.grid_len())
+            || r.below.len() > r.setup.max_listed
+            || r.brackets.len() > r.setup.max_brackets
+            || r.brackets.iter().any(|b| b.axis >= naxes)
+            || r.below
+                .iter()
+                .chain(&r.min)
+                .chain(&r.max)
+                .any(|p| p.index >= r.grid_len() || p.q.len() != r.setup.grid.dof())
         {
             return Err(ScanError::Json(
-                "inconsistent scan result (coverage, axes or histogram bins)".into(),
+                "inconsistent scan result (coverage, axes, list bounds, indices or histogram bins)"
+                    .into(),
             ));
         }
         Ok(r)

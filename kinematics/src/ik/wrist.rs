@@ -7,7 +7,8 @@
 //! expressed in `{F}`); angles are radians, wrapped to `[-π, π)`; lengths are metres.
 //!
 //! # The DUJ wrist (ERRATA, "DUJ wrist inverse")
-//! From `F_R_H = [r_ij]`: `θ4 = atan2(r23 − r11, r13 + r21)`;
+//! From `F_R_H = [r_ij]`: `θ4 = atan2(r23 − r11, r13 + r21)` (computed in an equivalent,
+//! better-conditioned form, see [`duj_principal`]);
 //! `u = (r12, r22, r32 + 1)/|·|`; `s5c6 = u_x s4 − u_y c4`; `s6 = u_x c4 + u_y s4`;
 //! `c6 = hypot(s5c6, u_z)`; `θ5 = atan2(s5c6, u_z)`; `θ6 = atan2(s6, c6)`. This is the
 //! *principal* solution (`c5 c6 > 0`, `|θ5|, |θ6| < 90°`). The other three are its exact twin
@@ -96,11 +97,16 @@ pub fn duj_offset_direction(f_r_h: &Matrix3<f64>) -> Result<Vector3<f64>, IkErro
 }
 
 /// The principal DUJ solution `(θ4, θ5, θ6)` (radians, `|θ5|, |θ6| < 90°`) of `F_R_H`, by the
-/// ERRATA's robust algorithm. Errors as [`duj_offset_direction`].
+/// ERRATA's robust algorithm with one refinement: θ4 is taken from the Householder identity
+/// `(c4, s4, 0) = (I − 2 u uᵀ) F_R_H ẑ` (the third column is `(c4, s4, 0) − 2 s6 u` and
+/// `u·(c4, s4, 0) = s6`), algebraically equal to the ERRATA's `atan2(r23 − r11, r13 + r21)`
+/// but accurate to `ε / (c5 c6)` instead of `ε / (c5 c6)²` near the wrist singularity (at
+/// 1e-4 rad from θ6 = 90°: 1e-12 rad instead of 1.5e-9). Errors as [`duj_offset_direction`].
 pub fn duj_principal(f_r_h: &Matrix3<f64>) -> Result<[f64; 3], IkError> {
     let u = duj_offset_direction(f_r_h)?;
-    let r = f_r_h;
-    let t4 = (r[(1, 2)] - r[(0, 0)]).atan2(r[(0, 2)] + r[(1, 0)]);
+    let rz = Vector3::new(f_r_h[(0, 2)], f_r_h[(1, 2)], f_r_h[(2, 2)]);
+    let e = rz - 2.0 * u.dot(&rz) * u;
+    let t4 = e.y.atan2(e.x);
     let (s4, c4) = t4.sin_cos();
     let s5c6 = u.x * s4 - u.y * c4;
     let s6 = u.x * c4 + u.y * s4;
@@ -614,6 +620,33 @@ mod tests {
                 let fk = wrist.fk_unchecked(sol);
                 assert!(rotation_angle_between(&rotation(&fk), &r) < 1e-12, "{t:?}");
             }
+        }
+    }
+
+    /// θ4 against the ERRATA's printed-identity form away from the singularity, and the
+    /// accuracy near it (the ERRATA form loses 1.5e-9 rad at 1e-4 rad from θ6 = 90°).
+    #[test]
+    fn duj_theta4_matches_errata_form_and_is_accurate_near_singularity() {
+        let wrist = robot("duj-wrist");
+        let mut s = 21;
+        for _ in 0..500 {
+            let t = [3.0 * lcg(&mut s), 1.2 * lcg(&mut s), 1.2 * lcg(&mut s)];
+            let r = rotation(&wrist.fk_unchecked(&t));
+            let errata = (r[(1, 2)] - r[(0, 0)]).atan2(r[(0, 2)] + r[(1, 0)]);
+            let p = duj_principal(&r).unwrap();
+            assert!(wrap_angle(p[0] - errata).abs() < 1e-12, "{t:?}");
+        }
+        for d in [1e-3, 1e-4, 1e-5] {
+            let t = [0.7, 0.3, std::f64::consts::FRAC_PI_2 - d];
+            let r = rotation(&wrist.fk_unchecked(&t));
+            let p = duj_principal(&r).unwrap();
+            let fk = rotation(&wrist.fk_unchecked(&p));
+            assert!(
+                (p[0] - t[0]).abs() < 1e-10,
+                "d = {d}: θ4 error {}",
+                p[0] - t[0]
+            );
+            assert!(rotation_angle_between(&fk, &r) < 1e-10, "d = {d}");
         }
     }
 

@@ -109,3 +109,65 @@ pub fn parse_joints(text: &str, robot: &dyn Kinematics, deg: bool) -> Result<Vec
     }
     Ok(q)
 }
+
+/// A commanded pose: `--pose` (16 numbers, row-major 4×4) or `--xyz` with `--rpy`.
+#[derive(ClapArgs, Clone, Debug)]
+pub struct PoseArg {
+    /// Target pose T_base_last: 16 comma-separated numbers, row-major 4×4 (metres).
+    #[arg(long, allow_hyphen_values = true, conflicts_with_all = ["xyz", "rpy"])]
+    pub pose: Option<String>,
+    /// Target position x,y,z in metres (with --rpy).
+    #[arg(long, allow_hyphen_values = true, requires = "rpy")]
+    pub xyz: Option<String>,
+    /// Target orientation roll,pitch,yaw about fixed X, Y, Z: R = Rz(yaw) Ry(pitch) Rx(roll);
+    /// radians, or degrees with --deg.
+    #[arg(long, allow_hyphen_values = true, requires = "xyz")]
+    pub rpy: Option<String>,
+}
+
+impl PoseArg {
+    /// The pose as a 4×4 matrix; `deg` says `--rpy` is in degrees. The pose is not checked
+    /// for orthonormality here: the IK driver reports that as a typed error.
+    pub fn resolve(&self, deg: bool) -> Result<kinematics::nalgebra::Matrix4<f64>> {
+        use kinematics::nalgebra::Matrix4;
+        if let Some(text) = &self.pose {
+            let v = parse_numbers(text, "pose")?;
+            if v.len() != 16 {
+                bail!("--pose needs 16 numbers (row-major 4x4), got {}", v.len());
+            }
+            return Ok(Matrix4::from_row_slice(&v));
+        }
+        let (Some(xyz), Some(rpy)) = (&self.xyz, &self.rpy) else {
+            bail!("give the target as --pose <16 numbers> or as --xyz x,y,z --rpy r,p,y");
+        };
+        let p = parse_numbers(xyz, "xyz")?;
+        let mut a = parse_numbers(rpy, "rpy")?;
+        if p.len() != 3 || a.len() != 3 {
+            bail!("--xyz and --rpy need 3 numbers each");
+        }
+        if deg {
+            a.iter_mut().for_each(|x| *x = x.to_radians());
+        }
+        let (sr, cr) = a[0].sin_cos();
+        let (sp, cp) = a[1].sin_cos();
+        let (sy, cy) = a[2].sin_cos();
+        Ok(Matrix4::new(
+            cy * cp,
+            cy * sp * sr - sy * cr,
+            cy * sp * cr + sy * sr,
+            p[0],
+            sy * cp,
+            sy * sp * sr + cy * cr,
+            sy * sp * cr - cy * sr,
+            p[1],
+            -sp,
+            cp * sr,
+            cp * cr,
+            p[2],
+            0.0,
+            0.0,
+            0.0,
+            1.0,
+        ))
+    }
+}

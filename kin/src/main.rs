@@ -31,6 +31,10 @@ enum Command {
     Fk(cmd::fk::Args),
     /// Geometric Jacobian (rows vx vy vz wx wy wz, base frame) and its determinant.
     Jacobian(cmd::jacobian::Args),
+    /// Inverse kinematics: the solution nearest a seed, or every real solution (--all).
+    Ik(cmd::ik::Args),
+    /// CPE per iteration of the paper's iterative method, every branch (Fig. 4).
+    Converge(cmd::converge::Args),
 }
 
 fn main() -> ExitCode {
@@ -39,6 +43,8 @@ fn main() -> ExitCode {
         Command::Robots(args) => cmd::robots::run(&args),
         Command::Fk(args) => cmd::fk::run(&args),
         Command::Jacobian(args) => cmd::jacobian::run(&args),
+        Command::Ik(args) => cmd::ik::run(&args),
+        Command::Converge(args) => cmd::converge::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

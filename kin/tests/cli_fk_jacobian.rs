@@ -119,3 +119,74 @@ fn bad_input_is_a_clear_error() {
     let e = failure(&["fk", "-r", bad.to_str().unwrap(), "-q", "0"]);
     assert!(e.contains("bad.toml:3:14: unknown convention `sideways`"), "{e}");
 }
+
+fn pose_of(robot: &str, q: &str) -> String {
+    let v = json(&["fk", "-r", robot, "-q", q, "--json"]);
+    v["pose"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap().to_string()))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+#[test]
+fn ik_all_and_nearest_json_contract() {
+    let q = "0.3,0.4,0.8,0.2,0.3,-0.4";
+    let pose = pose_of("spherical-duj", q);
+    let all = json(&["ik", "-r", "spherical-duj", "--pose", &pose, "--all", "--json"]);
+    assert_eq!(all["robot"], "spherical-duj");
+    let sols = all["solutions"].as_array().unwrap();
+    assert_eq!(sols.len(), 8, "Table 1: spherical arm with DUJ wrist");
+    for s in sols {
+        for key in ["joints", "position_error", "orientation_error", "iterations", "method", "within_limits"] {
+            assert!(s.get(key).is_some(), "missing {key}");
+        }
+        assert!(s["position_error"].as_f64().unwrap() < 1e-9);
+    }
+    // Without --all: the one nearest the seed, here the generating configuration.
+    let one = json(&["ik", "-r", "spherical-duj", "--pose", &pose, "--seed", q, "--json"]);
+    let joints: Vec<f64> = one["solutions"][0]["joints"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    for (a, b) in joints.iter().zip([0.3, 0.4, 0.8, 0.2, 0.3, -0.4]) {
+        assert!((a - b).abs() < 1e-9);
+    }
+    // --xyz/--rpy gives the same pose as --pose.
+    let p: Vec<f64> = pose.split(',').map(|x| x.parse().unwrap()).collect();
+    let rpy = [p[9].atan2(p[10]), (-p[8]).asin(), p[4].atan2(p[0])];
+    let xyz = format!("{},{},{}", p[3], p[7], p[11]);
+    let rpy = format!("{},{},{}", rpy[0], rpy[1], rpy[2]);
+    let alt = json(&["ik", "-r", "spherical-duj", "--xyz", &xyz, "--rpy", &rpy, "--all", "--json"]);
+    assert_eq!(alt["solutions"].as_array().unwrap().len(), 8);
+}
+
+#[test]
+fn ik_bad_input() {
+    let e = failure(&["ik", "-r", "puma560", "--pose", "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0"]);
+    assert!(e.contains("16 numbers"), "{e}");
+    let e = failure(&["ik", "-r", "puma560", "--pose", "2,0,0,0.5,0,1,0,0,0,0,1,0.2,0,0,0,1"]);
+    assert!(e.contains("not a proper rotation"), "{e}");
+    let e = failure(&["ik", "-r", "articulated-duj", "--pose", "1,0,0,50,0,1,0,0,0,0,1,0,0,0,0,1", "--all"]);
+    assert!(e.contains("unreachable") || e.contains("Unreachable"), "{e}");
+    let e = failure(&["ik", "-r", "puma560", "--pose", "1,0,0,0.5,0,1,0,0,0,0,1,0.2,0,0,0,1", "--seed", "0,0"]);
+    assert!(e.contains("6 joints"), "{e}");
+}
+
+#[test]
+fn converge_json_and_plot() {
+    let pose = pose_of("cylindrical1-duj", "0.2,0.5,0.6,0.3,0.2,-0.3");
+    let v = json(&["converge", "-r", "cylindrical1-duj", "--pose", &pose, "--json"]);
+    let branches = v["branches"].as_array().unwrap();
+    assert_eq!(branches.len(), 2, "one arm branch x two offset classes");
+    for b in branches {
+        let cpe = b["cpe"].as_array().unwrap();
+        // Paper: CPE after the first iteration equals L = 41 mm.
+        assert!((cpe[0].as_f64().unwrap() - 0.041).abs() < 1e-9);
+        assert_eq!(b["outcome"], "converged");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    let png = dir.path().join("fig4.png");
+    let out = kin(&["converge", "-r", "cylindrical1-duj", "--pose", &pose, "--plot", png.to_str().unwrap()]);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(std::fs::metadata(&png).unwrap().len() > 1000);
+}

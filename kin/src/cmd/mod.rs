@@ -1,5 +1,7 @@
 //! One module per subcommand.
 
+pub mod converge;
 pub mod fk;
+pub mod ik;
 pub mod jacobian;
 pub mod robots;

@@ -35,6 +35,10 @@ enum Command {
     Ik(cmd::ik::Args),
     /// CPE per iteration of the paper's iterative method, every branch (Fig. 4).
     Converge(cmd::converge::Args),
+    /// Scan a Jacobian measure over a joint-space grid (parallel, shardable), refine and plot.
+    Scan(cmd::scan::Args),
+    /// Merge shard results of `kin scan --shard k/n --out FILE` exactly.
+    Merge(cmd::scan::MergeArgs),
 }
 
 fn main() -> ExitCode {
@@ -45,6 +49,8 @@ fn main() -> ExitCode {
         Command::Jacobian(args) => cmd::jacobian::run(&args),
         Command::Ik(args) => cmd::ik::run(&args),
         Command::Converge(args) => cmd::converge::run(&args),
+        Command::Scan(args) => cmd::scan::run(&args),
+        Command::Merge(args) => cmd::scan::merge(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

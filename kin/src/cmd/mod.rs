@@ -5,3 +5,4 @@ pub mod fk;
 pub mod ik;
 pub mod jacobian;
 pub mod robots;
+pub mod scan;

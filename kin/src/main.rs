@@ -41,7 +41,26 @@ enum Command {
     Merge(cmd::scan::MergeArgs),
 }
 
+/// Exits quietly (status 141, as a shell does for SIGPIPE) when stdout is a closed pipe, as in
+/// `kin scan ... | head`, instead of printing a panic.
+fn quiet_broken_pipe() {
+    let default = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let message = info
+            .payload()
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| info.payload().downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        if message.contains("failed printing to stdout") && message.contains("Broken pipe") {
+            std::process::exit(141);
+        }
+        default(info);
+    }));
+}
+
 fn main() -> ExitCode {
+    quiet_broken_pipe();
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Robots(args) => cmd::robots::run(&args),

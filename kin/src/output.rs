@@ -33,7 +33,9 @@ pub fn number_or_null(x: Option<f64>) -> Value {
 pub fn print_matrix(m: &DMatrix<f64>, indent: &str) {
     for r in 0..m.nrows() {
         // `+ 0.0` prints -0.0 as 0.0.
-        let row: Vec<String> = (0..m.ncols()).map(|c| format!("{:>12.6}", m[(r, c)] + 0.0)).collect();
+        let row: Vec<String> = (0..m.ncols())
+            .map(|c| format!("{:>12.6}", m[(r, c)] + 0.0))
+            .collect();
         println!("{indent}{}", row.join(" "));
     }
 }

@@ -14,7 +14,11 @@ fn kin(args: &[&str]) -> Output {
 
 fn json(args: &[&str]) -> Value {
     let out = kin(args);
-    assert!(out.status.success(), "kin {args:?} failed: {}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "kin {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     serde_json::from_slice(&out.stdout).expect("valid JSON")
 }
 
@@ -47,7 +51,14 @@ fn robots_lists_every_builtin() {
 
 #[test]
 fn fk_json_contract() {
-    let v = json(&["fk", "--robot", "puma560", "--joints", "0,0,0,0,0,0", "--json"]);
+    let v = json(&[
+        "fk",
+        "--robot",
+        "puma560",
+        "--joints",
+        "0,0,0,0,0,0",
+        "--json",
+    ]);
     assert_eq!(v["robot"], "puma560");
     assert_eq!(v["joints"].as_array().unwrap().len(), 6);
     let pose = v["pose"].as_array().unwrap();
@@ -62,15 +73,45 @@ fn fk_json_contract() {
 
 #[test]
 fn fk_degrees_and_interpreter_agree_with_generated() {
-    let rad = json(&["fk", "-r", "articulated-duj", "-q", "0.1,-0.2,0.3,0.4,0.5,-0.6", "--json"]);
+    let rad = json(&[
+        "fk",
+        "-r",
+        "articulated-duj",
+        "-q",
+        "0.1,-0.2,0.3,0.4,0.5,-0.6",
+        "--json",
+    ]);
     let deg_args = ["0.1", "-0.2", "0.3", "0.4", "0.5", "-0.6"]
         .iter()
         .map(|x| x.parse::<f64>().unwrap().to_degrees().to_string())
         .collect::<Vec<_>>()
         .join(",");
-    let deg = json(&["fk", "-r", "articulated-duj", "-q", &deg_args, "--deg", "--json"]);
-    let interp = json(&["fk", "-r", "articulated-duj", "--interpreted", "-q", "0.1,-0.2,0.3,0.4,0.5,-0.6", "--json"]);
-    let path = json(&["fk", "-r", &toml_path("articulated-duj"), "-q", "0.1,-0.2,0.3,0.4,0.5,-0.6", "--json"]);
+    let deg = json(&[
+        "fk",
+        "-r",
+        "articulated-duj",
+        "-q",
+        &deg_args,
+        "--deg",
+        "--json",
+    ]);
+    let interp = json(&[
+        "fk",
+        "-r",
+        "articulated-duj",
+        "--interpreted",
+        "-q",
+        "0.1,-0.2,0.3,0.4,0.5,-0.6",
+        "--json",
+    ]);
+    let path = json(&[
+        "fk",
+        "-r",
+        &toml_path("articulated-duj"),
+        "-q",
+        "0.1,-0.2,0.3,0.4,0.5,-0.6",
+        "--json",
+    ]);
     for other in [&deg, &interp, &path] {
         for r in 0..4 {
             for c in 0..4 {
@@ -86,7 +127,14 @@ fn fk_degrees_and_interpreter_agree_with_generated() {
 
 #[test]
 fn jacobian_json_contract() {
-    let v = json(&["jacobian", "-r", "cartesian-duj", "-q", "0.1,0.2,0.3,0.4,0.5,0.6", "--json"]);
+    let v = json(&[
+        "jacobian",
+        "-r",
+        "cartesian-duj",
+        "-q",
+        "0.1,0.2,0.3,0.4,0.5,0.6",
+        "--json",
+    ]);
     assert_eq!(v["robot"], "cartesian-duj");
     let j = v["jacobian"].as_array().unwrap();
     assert_eq!(j.len(), 6);
@@ -95,7 +143,13 @@ fn jacobian_json_contract() {
     assert!((v["det"].as_f64().unwrap() - expected).abs() < 1e-12);
     // The wrist alone has a 6x3 Jacobian: det is null.
     let w = json(&["jacobian", "-r", "duj-wrist", "-q", "0.1,0.2,0.3", "--json"]);
-    assert_eq!(w["jacobian"].as_array().unwrap()[0].as_array().unwrap().len(), 3);
+    assert_eq!(
+        w["jacobian"].as_array().unwrap()[0]
+            .as_array()
+            .unwrap()
+            .len(),
+        3
+    );
     assert!(w["det"].is_null());
     let human = kin(&["jacobian", "-r", "duj-wrist", "-q", "0.1,0.2,0.3"]);
     assert!(String::from_utf8_lossy(&human.stdout).contains("not square"));
@@ -117,7 +171,10 @@ fn bad_input_is_a_clear_error() {
     let bad = dir.path().join("bad.toml");
     std::fs::write(&bad, "[robot]\nname = \"x\"\nconvention = \"sideways\"\n").unwrap();
     let e = failure(&["fk", "-r", bad.to_str().unwrap(), "-q", "0"]);
-    assert!(e.contains("bad.toml:3:14: unknown convention `sideways`"), "{e}");
+    assert!(
+        e.contains("bad.toml:3:14: unknown convention `sideways`"),
+        "{e}"
+    );
 }
 
 fn pose_of(robot: &str, q: &str) -> String {
@@ -126,7 +183,12 @@ fn pose_of(robot: &str, q: &str) -> String {
         .as_array()
         .unwrap()
         .iter()
-        .flat_map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap().to_string()))
+        .flat_map(|r| {
+            r.as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap().to_string())
+        })
         .collect::<Vec<_>>()
         .join(",")
 }
@@ -135,19 +197,48 @@ fn pose_of(robot: &str, q: &str) -> String {
 fn ik_all_and_nearest_json_contract() {
     let q = "0.3,0.4,0.8,0.2,0.3,-0.4";
     let pose = pose_of("spherical-duj", q);
-    let all = json(&["ik", "-r", "spherical-duj", "--pose", &pose, "--all", "--json"]);
+    let all = json(&[
+        "ik",
+        "-r",
+        "spherical-duj",
+        "--pose",
+        &pose,
+        "--all",
+        "--json",
+    ]);
     assert_eq!(all["robot"], "spherical-duj");
     let sols = all["solutions"].as_array().unwrap();
     assert_eq!(sols.len(), 8, "Table 1: spherical arm with DUJ wrist");
     for s in sols {
-        for key in ["joints", "position_error", "orientation_error", "iterations", "method", "within_limits"] {
+        for key in [
+            "joints",
+            "position_error",
+            "orientation_error",
+            "iterations",
+            "method",
+            "within_limits",
+        ] {
             assert!(s.get(key).is_some(), "missing {key}");
         }
         assert!(s["position_error"].as_f64().unwrap() < 1e-9);
     }
     // Without --all: the one nearest the seed, here the generating configuration.
-    let one = json(&["ik", "-r", "spherical-duj", "--pose", &pose, "--seed", q, "--json"]);
-    let joints: Vec<f64> = one["solutions"][0]["joints"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let one = json(&[
+        "ik",
+        "-r",
+        "spherical-duj",
+        "--pose",
+        &pose,
+        "--seed",
+        q,
+        "--json",
+    ]);
+    let joints: Vec<f64> = one["solutions"][0]["joints"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|x| x.as_f64().unwrap())
+        .collect();
     for (a, b) in joints.iter().zip([0.3, 0.4, 0.8, 0.2, 0.3, -0.4]) {
         assert!((a - b).abs() < 1e-9);
     }
@@ -156,26 +247,73 @@ fn ik_all_and_nearest_json_contract() {
     let rpy = [p[9].atan2(p[10]), (-p[8]).asin(), p[4].atan2(p[0])];
     let xyz = format!("{},{},{}", p[3], p[7], p[11]);
     let rpy = format!("{},{},{}", rpy[0], rpy[1], rpy[2]);
-    let alt = json(&["ik", "-r", "spherical-duj", "--xyz", &xyz, "--rpy", &rpy, "--all", "--json"]);
+    let alt = json(&[
+        "ik",
+        "-r",
+        "spherical-duj",
+        "--xyz",
+        &xyz,
+        "--rpy",
+        &rpy,
+        "--all",
+        "--json",
+    ]);
     assert_eq!(alt["solutions"].as_array().unwrap().len(), 8);
 }
 
 #[test]
 fn ik_bad_input() {
-    let e = failure(&["ik", "-r", "puma560", "--pose", "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0"]);
+    let e = failure(&[
+        "ik",
+        "-r",
+        "puma560",
+        "--pose",
+        "1,0,0,0,0,1,0,0,0,0,1,0,0,0,0",
+    ]);
     assert!(e.contains("16 numbers"), "{e}");
-    let e = failure(&["ik", "-r", "puma560", "--pose", "2,0,0,0.5,0,1,0,0,0,0,1,0.2,0,0,0,1"]);
+    let e = failure(&[
+        "ik",
+        "-r",
+        "puma560",
+        "--pose",
+        "2,0,0,0.5,0,1,0,0,0,0,1,0.2,0,0,0,1",
+    ]);
     assert!(e.contains("not a proper rotation"), "{e}");
-    let e = failure(&["ik", "-r", "articulated-duj", "--pose", "1,0,0,50,0,1,0,0,0,0,1,0,0,0,0,1", "--all"]);
-    assert!(e.contains("unreachable") || e.contains("Unreachable"), "{e}");
-    let e = failure(&["ik", "-r", "puma560", "--pose", "1,0,0,0.5,0,1,0,0,0,0,1,0.2,0,0,0,1", "--seed", "0,0"]);
+    let e = failure(&[
+        "ik",
+        "-r",
+        "articulated-duj",
+        "--pose",
+        "1,0,0,50,0,1,0,0,0,0,1,0,0,0,0,1",
+        "--all",
+    ]);
+    assert!(
+        e.contains("unreachable") || e.contains("Unreachable"),
+        "{e}"
+    );
+    let e = failure(&[
+        "ik",
+        "-r",
+        "puma560",
+        "--pose",
+        "1,0,0,0.5,0,1,0,0,0,0,1,0.2,0,0,0,1",
+        "--seed",
+        "0,0",
+    ]);
     assert!(e.contains("6 joints"), "{e}");
 }
 
 #[test]
 fn converge_json_and_plot() {
     let pose = pose_of("cylindrical1-duj", "0.2,0.5,0.6,0.3,0.2,-0.3");
-    let v = json(&["converge", "-r", "cylindrical1-duj", "--pose", &pose, "--json"]);
+    let v = json(&[
+        "converge",
+        "-r",
+        "cylindrical1-duj",
+        "--pose",
+        &pose,
+        "--json",
+    ]);
     let branches = v["branches"].as_array().unwrap();
     assert_eq!(branches.len(), 2, "one arm branch x two offset classes");
     for b in branches {
@@ -186,7 +324,19 @@ fn converge_json_and_plot() {
     }
     let dir = tempfile::tempdir().unwrap();
     let png = dir.path().join("fig4.png");
-    let out = kin(&["converge", "-r", "cylindrical1-duj", "--pose", &pose, "--plot", png.to_str().unwrap()]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = kin(&[
+        "converge",
+        "-r",
+        "cylindrical1-duj",
+        "--pose",
+        &pose,
+        "--plot",
+        png.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     assert!(std::fs::metadata(&png).unwrap().len() > 1000);
 }

@@ -172,7 +172,9 @@ fn tokenize(text: &str) -> Result<Vec<Token>, ExprError> {
             let ch = text[i..].chars().next().unwrap_or('?');
             return Err(ExprError {
                 offset: i,
-                message: format!("unexpected character `{ch}` (expressions allow + - * / ( ), numbers and names)"),
+                message: format!(
+                    "unexpected character `{ch}` (expressions allow + - * / ( ), numbers and names)"
+                ),
             });
         }
     }
@@ -312,7 +314,10 @@ mod tests {
     }
 
     fn coeff(l: &Linear, name: &str) -> f64 {
-        l.terms.iter().find(|t| t.name == name).map_or(0.0, |t| t.coeff)
+        l.terms
+            .iter()
+            .find(|t| t.name == name)
+            .map_or(0.0, |t| t.coeff)
     }
 
     #[test]

@@ -25,8 +25,11 @@ pub fn parse_file(path: &std::path::Path) -> Result<RobotModel, Diagnostics> {
     let file = path.display().to_string();
     match std::fs::read_to_string(path) {
         Ok(source) => parse_str(&source, &file),
-        Err(e) => Err(Diagnostics::single(
-            Diagnostic::new(&file, 1, 1, format!("cannot read robot file: {e}")),
-        )),
+        Err(e) => Err(Diagnostics::single(Diagnostic::new(
+            &file,
+            1,
+            1,
+            format!("cannot read robot file: {e}"),
+        ))),
     }
 }

@@ -119,7 +119,10 @@ impl Ctx<'_> {
                 Some([x?, y?, z?])
             }
             _ => {
-                self.error(value.span(), format!("{what} must be an array of 3 numbers"));
+                self.error(
+                    value.span(),
+                    format!("{what} must be an array of 3 numbers"),
+                );
                 None
             }
         }
@@ -214,7 +217,9 @@ pub(crate) fn parse(source: &str, file: &str) -> Result<RobotModel, Diagnostics>
         Err(e) => {
             let span = e.span().unwrap_or(0..0);
             let message = format!("invalid TOML: {}", e.message().trim());
-            return Err(Diagnostics::single(Diagnostic::at(file, source, span, message)));
+            return Err(Diagnostics::single(Diagnostic::at(
+                file, source, span, message,
+            )));
         }
     };
     let doc = doc.get_ref();
@@ -348,7 +353,9 @@ pub(crate) fn parse(source: &str, file: &str) -> Result<RobotModel, Diagnostics>
             for (t, span) in cx.array_of_tables(v, "joints") {
                 cx.check_keys(t, &["name", "kind", "limits"], "[[joints]]");
                 let jname = match get(t, "name") {
-                    Some(v) => cx.string(v, "joint name").map(|s| (s.to_string(), v.span())),
+                    Some(v) => cx
+                        .string(v, "joint name")
+                        .map(|s| (s.to_string(), v.span())),
                     None => {
                         cx.error(span.clone(), "joint is missing `name`");
                         None
@@ -441,9 +448,16 @@ pub(crate) fn parse(source: &str, file: &str) -> Result<RobotModel, Diagnostics>
                 for (ci, column) in Column::ALL.into_iter().enumerate() {
                     match get(t, column.key()) {
                         Some(v) => {
-                            if let Some(e) =
-                                cell(&mut cx, v, column, &joints, &parameters, unit, index, &mut uses)
-                            {
+                            if let Some(e) = cell(
+                                &mut cx,
+                                v,
+                                column,
+                                &joints,
+                                &parameters,
+                                unit,
+                                index,
+                                &mut uses,
+                            ) {
                                 cells[ci] = e;
                             }
                         }
@@ -474,7 +488,10 @@ pub(crate) fn parse(source: &str, file: &str) -> Result<RobotModel, Diagnostics>
         if uses[j].is_empty() {
             cx.error(
                 joint_spans[j].clone(),
-                format!("joint `{}` is declared but never used in the DH rows", joint.name),
+                format!(
+                    "joint `{}` is declared but never used in the DH rows",
+                    joint.name
+                ),
             );
         }
     }
@@ -497,11 +514,17 @@ pub(crate) fn parse(source: &str, file: &str) -> Result<RobotModel, Diagnostics>
             let mut entries: Vec<_> = rt.iter().collect();
             entries.sort_by_key(|(k, _)| k.span().start);
             for (jk, jv) in entries {
-                let Some(j) = joints.iter().position(|jt| jt.name == jk.get_ref().as_ref())
+                let Some(j) = joints
+                    .iter()
+                    .position(|jt| jt.name == jk.get_ref().as_ref())
                 else {
                     cx.error(
                         jk.span(),
-                        format!("unknown joint `{}` in [ranges.{}]", jk.get_ref(), k.get_ref()),
+                        format!(
+                            "unknown joint `{}` in [ranges.{}]",
+                            jk.get_ref(),
+                            k.get_ref()
+                        ),
                     );
                     continue;
                 };
@@ -621,7 +644,10 @@ fn cell(
                 continue;
             }
             if !t.coeff.is_finite() {
-                cx.error(at..at + 1, format!("coefficient of `{}` is not finite", t.name));
+                cx.error(
+                    at..at + 1,
+                    format!("coefficient of `{}` is not finite", t.name),
+                );
                 ok = false;
                 continue;
             }
@@ -708,9 +734,14 @@ fn ik_spec(
     cx.check_keys(t, &["forearm", "arm", "wrist", "whole"], "[ik]");
     let mut ok = true;
     let forearm = match get(t, "forearm") {
-        Some(v) => cx.string(v, "[ik] forearm").map(|s| (s.to_string(), v.span())),
+        Some(v) => cx
+            .string(v, "[ik] forearm")
+            .map(|s| (s.to_string(), v.span())),
         None => {
-            cx.error(value.span(), "[ik] is missing `forearm` (the label of the last arm row)");
+            cx.error(
+                value.span(),
+                "[ik] is missing `forearm` (the label of the last arm row)",
+            );
             None
         }
     };
@@ -733,7 +764,12 @@ fn ik_spec(
                     ok = false;
                 }
                 if i + 1 >= rows.len() && !split {
-                    cx.error(span, format!("forearm row `{label}` is the last row: the wrist would have no rows"));
+                    cx.error(
+                        span,
+                        format!(
+                            "forearm row `{label}` is the last row: the wrist would have no rows"
+                        ),
+                    );
                     ok = false;
                 }
             }

@@ -55,23 +55,65 @@ fn good_file_parses_in_si_units() {
 
 #[test]
 fn each_error_class_has_a_position() {
-    let e = one(&GOOD.replace("[parameters]", "[parameters]\nbogus_key_table = 1\n[extra]"), "unknown key `extra`");
+    let e = one(
+        &GOOD.replace("[parameters]", "[parameters]\nbogus_key_table = 1\n[extra]"),
+        "unknown key `extra`",
+    );
     assert!(e.starts_with("robot.toml:6:2:"), "{e}");
-    let e = one(&GOOD.replace("\"q1 + 90\"", "\"q1 + q9\""), "unknown name `q9`");
+    let e = one(
+        &GOOD.replace("\"q1 + 90\"", "\"q1 + q9\""),
+        "unknown name `q9`",
+    );
     assert!(e.starts_with("robot.toml:16:15:"), "{e}");
-    let e = one(&GOOD.replace("a = \"L\"", "a = \"q1\""), "revolute joint `q1` used in `a`");
+    let e = one(
+        &GOOD.replace("a = \"L\"", "a = \"q1\""),
+        "revolute joint `q1` used in `a`",
+    );
     assert!(e.starts_with("robot.toml:20:6:"), "{e}");
-    one(&GOOD.replace("\"q1 + 90\"", "\"q1 + s\""), "prismatic joint `s` used in `theta`");
-    one(&GOOD.replace("d = \"s\"", "d = 0"), "joint `s` is declared but never used");
+    one(
+        &GOOD.replace("\"q1 + 90\"", "\"q1 + s\""),
+        "prismatic joint `s` used in `theta`",
+    );
+    one(
+        &GOOD.replace("d = \"s\"", "d = 0"),
+        "joint `s` is declared but never used",
+    );
     one(&GOOD.replace("\"q1 + 90\"", "\"q1 * q1\""), "nonlinear");
-    one(&GOOD.replace("L = 0.5", "L = nan"), "must be a finite number");
-    one(&GOOD.replace("L = 0.5", "L = inf"), "must be a finite number");
-    one(&GOOD.replace("limits = [0, 2]", "limits = [2, 0]"), "min > max");
-    one(&GOOD.replace("name = \"s\"", "name = \"q1\""), "duplicate name `q1`");
+    one(
+        &GOOD.replace("L = 0.5", "L = nan"),
+        "must be a finite number",
+    );
+    one(
+        &GOOD.replace("L = 0.5", "L = inf"),
+        "must be a finite number",
+    );
+    one(
+        &GOOD.replace("limits = [0, 2]", "limits = [2, 0]"),
+        "min > max",
+    );
+    one(
+        &GOOD.replace("name = \"s\"", "name = \"q1\""),
+        "duplicate name `q1`",
+    );
     one(&GOOD.replace("L = 0.5", "q1 = 0.5"), "duplicate name `q1`");
-    one(&GOOD.replace("name = \"two-link\"", "name = \"two-link\"\nconvention = \"dh2\""), "unknown convention `dh2`");
-    one(&GOOD.replace("name = \"two-link\"", "name = \"two-link\"\nangle_unit = \"grad\""), "unknown angle unit `grad`");
-    one(&format!("{GOOD}\n[ik]\nforearm = \"9\"\narm = \"cartesian\"\nwrist = \"duj\"\n"), "row `9`, which does not exist");
+    one(
+        &GOOD.replace(
+            "name = \"two-link\"",
+            "name = \"two-link\"\nconvention = \"dh2\"",
+        ),
+        "unknown convention `dh2`",
+    );
+    one(
+        &GOOD.replace(
+            "name = \"two-link\"",
+            "name = \"two-link\"\nangle_unit = \"grad\"",
+        ),
+        "unknown angle unit `grad`",
+    );
+    one(
+        &format!("{GOOD}\n[ik]\nforearm = \"9\"\narm = \"cartesian\"\nwrist = \"duj\"\n"),
+        "row `9`, which does not exist",
+    );
     one("[robot\nname = 1", "invalid TOML");
 }
 
@@ -87,5 +129,8 @@ fn all_problems_reported_together_sorted() {
         .iter()
         .map(|e| e.split(':').nth(1).unwrap().parse().unwrap())
         .collect();
-    assert!(lines.windows(2).all(|w| w[0] <= w[1]), "sorted by position: {errs:#?}");
+    assert!(
+        lines.windows(2).all(|w| w[0] <= w[1]),
+        "sorted by position: {errs:#?}"
+    );
 }

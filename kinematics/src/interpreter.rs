@@ -78,16 +78,40 @@ pub fn row_transform(convention: Convention, row: &DhRow, q: &[f64]) -> Matrix4<
     let d = row.d.eval(q);
     match convention {
         Convention::Modified => Matrix4::new(
-            ct, -st, 0.0, a, //
-            st * ca, ct * ca, -sa, -sa * d, //
-            st * sa, ct * sa, ca, ca * d, //
-            0.0, 0.0, 0.0, 1.0,
+            ct,
+            -st,
+            0.0,
+            a, //
+            st * ca,
+            ct * ca,
+            -sa,
+            -sa * d, //
+            st * sa,
+            ct * sa,
+            ca,
+            ca * d, //
+            0.0,
+            0.0,
+            0.0,
+            1.0,
         ),
         Convention::Standard => Matrix4::new(
-            ct, -st * ca, st * sa, a * ct, //
-            st, ct * ca, -ct * sa, a * st, //
-            0.0, sa, ca, d, //
-            0.0, 0.0, 0.0, 1.0,
+            ct,
+            -st * ca,
+            st * sa,
+            a * ct, //
+            st,
+            ct * ca,
+            -ct * sa,
+            a * st, //
+            0.0,
+            sa,
+            ca,
+            d, //
+            0.0,
+            0.0,
+            0.0,
+            1.0,
         ),
     }
 }
@@ -119,7 +143,11 @@ fn column3(t: &Matrix4<f64>, c: usize) -> Vector3<f64> {
 /// The 6×n Jacobian (rows `[v; ω]` of the last frame's origin, base frame), column-major.
 pub fn jacobian_into(model: &RobotModel, q: &[f64], out: &mut [f64]) {
     let n = model.joints.len();
-    assert_eq!(out.len(), 6 * n, "Jacobian buffer must hold 6 x dof entries");
+    assert_eq!(
+        out.len(),
+        6 * n,
+        "Jacobian buffer must hold 6 x dof entries"
+    );
     out.fill(0.0);
     let frames = chain_frames(model, q);
     let p_h = column3(frames.last().expect("at least frame 0"), 3);

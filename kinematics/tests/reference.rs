@@ -15,7 +15,11 @@ fn puma_home_pose_matches_craig() {
     let expected_p = [0.45212, 0.14909, -0.43307];
     let expected_r = [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, -1.0]];
     for i in 0..3 {
-        assert!((t[(i, 3)] - expected_p[i]).abs() < 1e-12, "p[{i}] = {}", t[(i, 3)]);
+        assert!(
+            (t[(i, 3)] - expected_p[i]).abs() < 1e-12,
+            "p[{i}] = {}",
+            t[(i, 3)]
+        );
         for j in 0..3 {
             assert!((t[(i, j)] - expected_r[i][j]).abs() < 1e-12);
         }
@@ -23,7 +27,10 @@ fn puma_home_pose_matches_craig() {
 }
 
 fn reference() -> serde_json::Value {
-    let path = format!("{}/../tests/data/paper-robots.json", env!("CARGO_MANIFEST_DIR"));
+    let path = format!(
+        "{}/../tests/data/paper-robots.json",
+        env!("CARGO_MANIFEST_DIR")
+    );
     serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
@@ -46,8 +53,18 @@ fn interpreter_matches_reference_fk_jacobian_det() {
     for (key, name) in PAPER_ROBOTS {
         let robot = robot(name);
         let m = &data["manipulators"][key];
-        let joints: Vec<&str> = m["joints"].as_array().unwrap().iter().map(|j| j.as_str().unwrap()).collect();
-        let ours: Vec<&str> = robot.model().joints.iter().map(|j| j.name.as_str()).collect();
+        let joints: Vec<&str> = m["joints"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|j| j.as_str().unwrap())
+            .collect();
+        let ours: Vec<&str> = robot
+            .model()
+            .joints
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect();
         assert_eq!(joints, ours, "{name}: joint order");
         let samples = m["fk_jacobian_samples"].as_array().unwrap();
         assert!(!samples.is_empty());
@@ -58,18 +75,29 @@ fn interpreter_matches_reference_fk_jacobian_det() {
             for r in 0..4 {
                 for c in 0..4 {
                     let e = f(&s["T_B_H"][r][c]);
-                    assert!((t[(r, c)] - e).abs() < 1e-9, "{name} T[{r}][{c}] {} vs {e}", t[(r, c)]);
+                    assert!(
+                        (t[(r, c)] - e).abs() < 1e-9,
+                        "{name} T[{r}][{c}] {} vs {e}",
+                        t[(r, c)]
+                    );
                 }
             }
             for r in 0..6 {
                 for c in 0..6 {
                     let e = f(&s["J"][r][c]);
-                    assert!((j[(r, c)] - e).abs() < 1e-9, "{name} J[{r}][{c}] {} vs {e} at q={q:?}", j[(r, c)]);
+                    assert!(
+                        (j[(r, c)] - e).abs() < 1e-9,
+                        "{name} J[{r}][{c}] {} vs {e} at q={q:?}",
+                        j[(r, c)]
+                    );
                 }
             }
             let det = robot.det(&q).unwrap();
             let e = f(&s["det_J"]);
-            assert!((det - e).abs() < 1e-9 * (1.0 + e.abs()), "{name} det {det} vs {e}");
+            assert!(
+                (det - e).abs() < 1e-9 * (1.0 + e.abs()),
+                "{name} det {det} vs {e}"
+            );
         }
     }
 }

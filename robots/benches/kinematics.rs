@@ -44,8 +44,10 @@ const BATCH: usize = 256;
 fn bench_robots(c: &mut Criterion) {
     for builtin in robots::BUILTIN {
         let interpreted = builtin.interpreted();
-        let impls: [(&str, &dyn Kinematics); 2] =
-            [("generated", builtin.generated), ("interpreter", &interpreted)];
+        let impls: [(&str, &dyn Kinematics); 2] = [
+            ("generated", builtin.generated),
+            ("interpreter", &interpreted),
+        ];
         let qs = configurations(builtin.generated, BATCH);
         let n = builtin.generated.dof();
 
@@ -116,7 +118,14 @@ fn bench_puma_reference(c: &mut Criterion) {
         b.iter(|| {
             i = (i + 1) % BATCH;
             let q = black_box(&qs[i]);
-            black_box([q[0].sin_cos(), q[1].sin_cos(), q[2].sin_cos(), q[3].sin_cos(), q[4].sin_cos(), q[5].sin_cos()])
+            black_box([
+                q[0].sin_cos(),
+                q[1].sin_cos(),
+                q[2].sin_cos(),
+                q[3].sin_cos(),
+                q[4].sin_cos(),
+                q[5].sin_cos(),
+            ])
         })
     });
     group.finish();

@@ -23,8 +23,12 @@ pub struct Builtin {
 impl Builtin {
     /// The run-time interpreter for the same TOML text.
     pub fn interpreted(&self) -> DhRobot {
-        DhRobot::from_toml(self.toml, self.file)
-            .unwrap_or_else(|e| unreachable!("built-in robot {} was validated at compile time: {e}", self.name))
+        DhRobot::from_toml(self.toml, self.file).unwrap_or_else(|e| {
+            unreachable!(
+                "built-in robot {} was validated at compile time: {e}",
+                self.name
+            )
+        })
     }
 
     /// One-line description from the file.

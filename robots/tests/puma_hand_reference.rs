@@ -21,7 +21,10 @@ fn hand_written_puma_fk_equals_interpreter() {
         let t = interpreted.fk_unchecked(&q);
         for r in 0..3 {
             for c in 0..4 {
-                assert!((hand[r * 4 + c] - t[(r, c)]).abs() < 1e-12, "({r},{c}) at {q:?}");
+                assert!(
+                    (hand[r * 4 + c] - t[(r, c)]).abs() < 1e-12,
+                    "({r},{c}) at {q:?}"
+                );
             }
         }
     }

@@ -16,7 +16,10 @@ fn eq15_cartesian_duj_determinant_is_4_c5_c6_squared() {
             let expected = 4.0 * t5.cos() * t6.cos().powi(2);
             for r in [robot.generated, &interpreted as &dyn Kinematics] {
                 let det = r.det(&q).unwrap();
-                assert!((det - expected).abs() < 1e-12, "det {det} vs 4 c5 c6^2 = {expected}");
+                assert!(
+                    (det - expected).abs() < 1e-12,
+                    "det {det} vs 4 c5 c6^2 = {expected}"
+                );
             }
         }
     }
@@ -50,7 +53,11 @@ fn puma560_matches_craig_closed_form() {
             let t = r.fk(&q).unwrap();
             for i in 0..3 {
                 assert!((t[(i, 3)] - p[i]).abs() < 1e-12, "p[{i}] at {q:?}");
-                assert!((t[(i, 2)] - approach[i]).abs() < 1e-12, "r{}3 at {q:?}", i + 1);
+                assert!(
+                    (t[(i, 2)] - approach[i]).abs() < 1e-12,
+                    "r{}3 at {q:?}",
+                    i + 1
+                );
             }
         }
     }
@@ -85,24 +92,40 @@ fn generated_code_matches_shared_reference_vectors() {
         ("articulated", "articulated-duj"),
     ] {
         let robot = robots::find(name).unwrap().generated;
-        let samples = data["manipulators"][key]["fk_jacobian_samples"].as_array().unwrap();
+        let samples = data["manipulators"][key]["fk_jacobian_samples"]
+            .as_array()
+            .unwrap();
         assert!(samples.len() >= 10);
         for s in samples {
-            let q: Vec<f64> = s["q"].as_array().unwrap().iter().map(|v| v.as_f64().unwrap()).collect();
+            let q: Vec<f64> = s["q"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|v| v.as_f64().unwrap())
+                .collect();
             let t = robot.fk(&q).unwrap();
             let j = robot.jacobian(&q).unwrap();
             for r in 0..4 {
                 for c in 0..4 {
-                    assert!((t[(r, c)] - s["T_B_H"][r][c].as_f64().unwrap()).abs() < 1e-9, "{name} T");
+                    assert!(
+                        (t[(r, c)] - s["T_B_H"][r][c].as_f64().unwrap()).abs() < 1e-9,
+                        "{name} T"
+                    );
                 }
             }
             for r in 0..6 {
                 for c in 0..6 {
-                    assert!((j[(r, c)] - s["J"][r][c].as_f64().unwrap()).abs() < 1e-9, "{name} J");
+                    assert!(
+                        (j[(r, c)] - s["J"][r][c].as_f64().unwrap()).abs() < 1e-9,
+                        "{name} J"
+                    );
                 }
             }
             let det = s["det_J"].as_f64().unwrap();
-            assert!((robot.det(&q).unwrap() - det).abs() < 1e-9 * (1.0 + det.abs()), "{name} det");
+            assert!(
+                (robot.det(&q).unwrap() - det).abs() < 1e-9 * (1.0 + det.abs()),
+                "{name} det"
+            );
         }
     }
 }

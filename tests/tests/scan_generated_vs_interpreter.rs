@@ -14,17 +14,41 @@ fn run(robot: &dyn Kinematics, grid: &Grid, opts: &ScanOptions) -> ScanResult {
 #[test]
 fn generated_and_interpreted_scans_agree() {
     let cases = [
-        ("cylindrical1-duj", "theta=0:350:25,theta5=-50:50:10,theta6=-50:50:10", "r=0.3,h=0.1,theta4=15"),
-        ("cylindrical2-duj", "r=0.05:0.95:0.1,theta5=-50:50:10,theta6=-50:50:10", "theta4=15"),
-        ("spherical-duj", "phi=-99:99:6,theta5=-50:50:10,theta6=-50:50:10", "r=0.4,theta4=20,theta=10"),
-        ("articulated-duj", "theta3=-2.95:3:0.5,theta5=-50:50:10", "theta2=3.9,theta4=57.8,theta6=36.6"),
-        ("puma560", "theta3=-177:180:6,theta5=-87:90:6", "theta2=20,theta4=10"),
+        (
+            "cylindrical1-duj",
+            "theta=0:350:25,theta5=-50:50:10,theta6=-50:50:10",
+            "r=0.3,h=0.1,theta4=15",
+        ),
+        (
+            "cylindrical2-duj",
+            "r=0.05:0.95:0.1,theta5=-50:50:10,theta6=-50:50:10",
+            "theta4=15",
+        ),
+        (
+            "spherical-duj",
+            "phi=-99:99:6,theta5=-50:50:10,theta6=-50:50:10",
+            "r=0.4,theta4=20,theta=10",
+        ),
+        (
+            "articulated-duj",
+            "theta3=-2.95:3:0.5,theta5=-50:50:10",
+            "theta2=3.9,theta4=57.8,theta6=36.6",
+        ),
+        (
+            "puma560",
+            "theta3=-177:180:6,theta5=-87:90:6",
+            "theta2=20,theta4=10",
+        ),
     ];
     for (name, vary, fix) in cases {
         let builtin = robots::find(name).unwrap();
         let interpreted = builtin.interpreted();
         let grid = Grid::parse(builtin.generated.model(), vary, fix, AngleUnit::Degrees).unwrap();
-        let opts = ScanOptions { threshold: 0.01, max_listed: 50, ..ScanOptions::default() };
+        let opts = ScanOptions {
+            threshold: 0.01,
+            max_listed: 50,
+            ..ScanOptions::default()
+        };
         let a = run(builtin.generated, &grid, &opts);
         let b = run(&interpreted, &grid, &opts);
         assert_eq!(a.points, grid.len(), "{name}");
@@ -39,7 +63,12 @@ fn generated_and_interpreted_scans_agree() {
         }
         assert_eq!(a.below.len(), b.below.len(), "{name}");
         for (p, q) in a.below.iter().zip(&b.below) {
-            assert!((p.value.abs() - q.value.abs()).abs() < 1e-12, "{name}: {} vs {}", p.value, q.value);
+            assert!(
+                (p.value.abs() - q.value.abs()).abs() < 1e-12,
+                "{name}: {} vs {}",
+                p.value,
+                q.value
+            );
         }
     }
 }

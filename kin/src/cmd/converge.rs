@@ -94,12 +94,27 @@ pub fn run(args: &Args) -> Result<()> {
         print_json(&json!({"robot": robot.name(), "pose": pose_json(&pose), "branches": branches}));
         return Ok(());
     }
-    println!("robot {}: CPE (mm) per iteration N, one row per branch run", robot.name());
-    let width = traces.iter().map(|t| t.cpe.len()).max().unwrap_or(0).min(12);
-    let head: Vec<String> = (1..=width).map(|n| format!("{:>9}", format!("N={n}"))).collect();
+    println!(
+        "robot {}: CPE (mm) per iteration N, one row per branch run",
+        robot.name()
+    );
+    let width = traces
+        .iter()
+        .map(|t| t.cpe.len())
+        .max()
+        .unwrap_or(0)
+        .min(12);
+    let head: Vec<String> = (1..=width)
+        .map(|n| format!("{:>9}", format!("N={n}")))
+        .collect();
     println!("  {:<26} {}  outcome", "branch", head.join(" "));
     for t in &traces {
-        let cells: Vec<String> = t.cpe.iter().take(width).map(|c| format!("{:>9.2e}", c * 1e3)).collect();
+        let cells: Vec<String> = t
+            .cpe
+            .iter()
+            .take(width)
+            .map(|c| format!("{:>9.2e}", c * 1e3))
+            .collect();
         let pad = width.saturating_sub(cells.len());
         println!(
             "  {:<26} {}{}  {} after {} iterations",

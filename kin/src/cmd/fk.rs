@@ -32,7 +32,11 @@ pub fn run(args: &Args) -> Result<()> {
     if args.json {
         print_json(&json!({"robot": robot.name(), "joints": q, "pose": pose_json(&t)}));
     } else {
-        let source = if handle.is_generated() { "generated" } else { "interpreter" };
+        let source = if handle.is_generated() {
+            "generated"
+        } else {
+            "interpreter"
+        };
         println!("robot {} ({source}), joints {:?}", robot.name(), q);
         println!("pose T_base_last (metres):");
         print_matrix(&DMatrix::from_iterator(4, 4, t.iter().copied()), "  ");

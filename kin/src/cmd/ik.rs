@@ -53,7 +53,9 @@ pub fn run(args: &Args) -> Result<()> {
         Some(text) => parse_joints(text, robot, args.deg)?,
         None => vec![0.0; robot.dof()],
     };
-    robot.check_joints(&seed).map_err(|e| anyhow!("seed: {e}"))?;
+    robot
+        .check_joints(&seed)
+        .map_err(|e| anyhow!("seed: {e}"))?;
     let mut solutions = if args.all {
         let mut all = solver::solve_all(robot, &pose).map_err(|e| anyhow!("{e}"))?;
         ik::solutions::sort_by_distance(robot, &mut all, &seed);
@@ -61,7 +63,10 @@ pub fn run(args: &Args) -> Result<()> {
     } else if args.within_limits {
         let mut all = solver::solve_all(robot, &pose).map_err(|e| anyhow!("{e}"))?;
         ik::solutions::sort_by_distance(robot, &mut all, &seed);
-        all.into_iter().filter(|s| s.within_limits).take(1).collect()
+        all.into_iter()
+            .filter(|s| s.within_limits)
+            .take(1)
+            .collect()
     } else {
         vec![solver::solve_nearest(robot, &pose, &seed).map_err(|e| anyhow!("{e}"))?]
     };
@@ -76,18 +81,34 @@ pub fn run(args: &Args) -> Result<()> {
         }));
         return Ok(());
     }
-    let names: Vec<&str> = robot.model().joints.iter().map(|j| j.name.as_str()).collect();
+    let names: Vec<&str> = robot
+        .model()
+        .joints
+        .iter()
+        .map(|j| j.name.as_str())
+        .collect();
     println!(
         "robot {}: {} solution{} ({}; radians / metres)",
         robot.name(),
         solutions.len(),
         if solutions.len() == 1 { "" } else { "s" },
-        if args.all { "all, nearest to the seed first" } else { "nearest to the seed" }
+        if args.all {
+            "all, nearest to the seed first"
+        } else {
+            "nearest to the seed"
+        }
     );
     let header: Vec<String> = names.iter().map(|n| format!("{n:>10}")).collect();
-    println!("  {}   pos err (m)  rot err (rad)  iter  method       limits", header.join(" "));
+    println!(
+        "  {}   pos err (m)  rot err (rad)  iter  method       limits",
+        header.join(" ")
+    );
     for s in &solutions {
-        let q: Vec<String> = s.joints.iter().map(|x| format!("{:>10.6}", x + 0.0)).collect();
+        let q: Vec<String> = s
+            .joints
+            .iter()
+            .map(|x| format!("{:>10.6}", x + 0.0))
+            .collect();
         println!(
             "  {}   {:>11.2e}  {:>13.2e}  {:>4}  {:<11}  {}",
             q.join(" "),

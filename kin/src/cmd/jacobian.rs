@@ -39,7 +39,11 @@ pub fn run(args: &Args) -> Result<()> {
             "det": number_or_null(det),
         }));
     } else {
-        let source = if handle.is_generated() { "generated" } else { "interpreter" };
+        let source = if handle.is_generated() {
+            "generated"
+        } else {
+            "interpreter"
+        };
         println!("robot {} ({source}), joints {:?}", robot.name(), q);
         println!("Jacobian (rows vx vy vz [m/s per unit rate], wx wy wz [rad/s]; base frame):");
         print_matrix(&j, "  ");

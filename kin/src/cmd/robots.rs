@@ -32,7 +32,12 @@ pub fn run(args: &Args) -> Result<()> {
     let width = robots::names().map(str::len).max().unwrap_or(0);
     println!("{:<width$}  DOF  description", "name");
     for b in robots::BUILTIN {
-        println!("{:<width$}  {:>3}  {}", b.name, b.generated.dof(), b.description());
+        println!(
+            "{:<width$}  {:>3}  {}",
+            b.name,
+            b.generated.dof(),
+            b.description()
+        );
     }
     Ok(())
 }

@@ -80,7 +80,11 @@ pub struct MergeArgs {
 }
 
 fn unit(deg: bool) -> AngleUnit {
-    if deg { AngleUnit::Degrees } else { AngleUnit::Radians }
+    if deg {
+        AngleUnit::Degrees
+    } else {
+        AngleUnit::Radians
+    }
 }
 
 /// A stderr hint when revolute ranges look like degrees given as radians.
@@ -130,13 +134,20 @@ fn summary_json(result: &ScanResult) -> serde_json::Value {
 fn print_summary(result: &ScanResult, seconds: Option<f64>) {
     let m = result.setup.measure.name();
     let timing = seconds.map_or(String::new(), |s| {
-        format!(" in {s:.3} s ({:.2e} points/s)", result.points as f64 / s.max(1e-12))
+        format!(
+            " in {s:.3} s ({:.2e} points/s)",
+            result.points as f64 / s.max(1e-12)
+        )
     });
     println!(
         "{} points of {}{timing}{}",
         result.points,
         result.setup.robot,
-        if result.is_complete() { "" } else { " (partial: a shard or cancelled)" }
+        if result.is_complete() {
+            ""
+        } else {
+            " (partial: a shard or cancelled)"
+        }
     );
     if let Some(p) = &result.min {
         println!("  min |{m}| = {:.6e} at q = {:?}", p.value.abs(), p.q);
@@ -146,7 +157,10 @@ fn print_summary(result: &ScanResult, seconds: Option<f64>) {
     }
     println!(
         "  {} points with |{m}| < {:e}; {} sign changes of det between neighbours {:?}",
-        result.below_threshold, result.setup.threshold, result.sign_changes, result.sign_changes_per_axis
+        result.below_threshold,
+        result.setup.threshold,
+        result.sign_changes,
+        result.sign_changes_per_axis
     );
     if result.non_finite > 0 {
         println!("  {} points gave a non-finite value", result.non_finite);
@@ -160,7 +174,8 @@ pub fn run(args: &Args) -> Result<()> {
     let grid = Grid::parse(robot.model(), &args.vary, &args.fix, unit(args.deg))
         .map_err(|e| anyhow!("{e}"))?;
     warn_if_degrees_as_radians(&grid, robot, args.deg);
-    let measure = Measure::from_name(&args.measure, args.length_scale).map_err(|e| anyhow!("{e}"))?;
+    let measure =
+        Measure::from_name(&args.measure, args.length_scale).map_err(|e| anyhow!("{e}"))?;
     let shard = args
         .shard
         .as_deref()
@@ -252,13 +267,21 @@ pub fn run(args: &Args) -> Result<()> {
         for (s, c) in &classified {
             let tag = match c {
                 Some(c) if c.coupled => "coupled".to_string(),
-                Some(c) => c.known.iter().map(|k| k.describe()).collect::<Vec<_>>().join(", "),
+                Some(c) => c
+                    .known
+                    .iter()
+                    .map(|k| k.describe())
+                    .collect::<Vec<_>>()
+                    .join(", "),
                 None => "unclassified".into(),
             };
             println!(
                 "  singular{}: q = {:?}\n    det = {:.3e}, σ_min = {:.3e}, null joint-rate direction {:?}  [{tag}]",
                 if s.converged { "" } else { " (not converged)" },
-                s.q, s.det, s.sigma_min, s.null_direction
+                s.q,
+                s.det,
+                s.sigma_min,
+                s.null_direction
             );
         }
         if cancelled {
@@ -309,18 +332,31 @@ fn plot(
         for &x in &xs {
             q[ax.joint] = x;
             q[ay.joint] = y;
-            let det = if robot.dof() == 6 { robot.det_unchecked(&q) } else { f64::NAN };
+            let det = if robot.dof() == 6 {
+                robot.det_unchecked(&q)
+            } else {
+                f64::NAN
+            };
             dets.push(det);
             values.push(match measure {
                 Measure::Det => det.abs(),
-                Measure::SigmaMin { length_scale } => kinematics::singularity::sigma_min(robot, &q, *length_scale)?,
-                Measure::Manipulability { length_scale } => kinematics::singularity::manipulability(robot, &q, *length_scale)?,
-                Measure::InverseCondition { length_scale } => 1.0 / kinematics::singularity::condition_number(robot, &q, *length_scale)?,
+                Measure::SigmaMin { length_scale } => {
+                    kinematics::singularity::sigma_min(robot, &q, *length_scale)?
+                }
+                Measure::Manipulability { length_scale } => {
+                    kinematics::singularity::manipulability(robot, &q, *length_scale)?
+                }
+                Measure::InverseCondition { length_scale } => {
+                    1.0 / kinematics::singularity::condition_number(robot, &q, *length_scale)?
+                }
             });
         }
     }
     let colour_label = match measure {
-        Measure::Det => format!("|det J| ({}), log scale", length_power(kinematics::singularity::det_length_exponent(model))),
+        Measure::Det => format!(
+            "|det J| ({}), log scale",
+            length_power(kinematics::singularity::det_length_exponent(model))
+        ),
         other => format!("{}, log scale", other.name()),
     };
     let fixed: Vec<String> = grid
@@ -353,7 +389,12 @@ fn plot(
                 label: "refined singular configurations".into(),
                 points: singular
                     .iter()
-                    .map(|s| (display(ax.joint, s.q[ax.joint]), display(ay.joint, s.q[ay.joint])))
+                    .map(|s| {
+                        (
+                            display(ax.joint, s.q[ax.joint]),
+                            display(ay.joint, s.q[ay.joint]),
+                        )
+                    })
                     .collect(),
             }]
         },
@@ -368,7 +409,12 @@ fn length_power(exponent: i32) -> String {
         0 => "dimensionless".into(),
         1 => "m".into(),
         e => {
-            let digits: String = e.unsigned_abs().to_string().chars().map(|c| SUPER[c as usize - '0' as usize]).collect();
+            let digits: String = e
+                .unsigned_abs()
+                .to_string()
+                .chars()
+                .map(|c| SUPER[c as usize - '0' as usize])
+                .collect();
             format!("m{}{digits}", if e < 0 { "⁻" } else { "" })
         }
     }
@@ -380,13 +426,15 @@ pub fn merge(args: &MergeArgs) -> Result<()> {
         .files
         .iter()
         .map(|p| {
-            let text = std::fs::read_to_string(p).with_context(|| format!("cannot read {}", p.display()))?;
+            let text = std::fs::read_to_string(p)
+                .with_context(|| format!("cannot read {}", p.display()))?;
             ScanResult::from_json(&text).map_err(|e| anyhow!("{}: {e}", p.display()))
         })
         .collect::<Result<Vec<_>>>()?;
     let merged = ScanResult::merge_all(results).map_err(|e| anyhow!("{e}"))?;
     if let Some(path) = &args.out {
-        std::fs::write(path, merged.to_json()).with_context(|| format!("cannot write {}", path.display()))?;
+        std::fs::write(path, merged.to_json())
+            .with_context(|| format!("cannot write {}", path.display()))?;
     }
     if args.json {
         print_json(&summary_json(&merged));

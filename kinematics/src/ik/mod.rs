@@ -6,8 +6,8 @@
 //! (radians / metres).
 
 pub mod arm;
-pub mod complete;
 pub mod closed_form;
+pub mod complete;
 pub mod iterative;
 pub mod numeric;
 pub mod solutions;

@@ -63,7 +63,9 @@ pub enum IkError {
         value: f64,
     },
     /// The rotation block is not orthonormal with determinant +1.
-    #[error("pose rotation is not a proper rotation: |RᵀR − I| = {orthogonality_error:.3e}, det R = {det:.6}")]
+    #[error(
+        "pose rotation is not a proper rotation: |RᵀR − I| = {orthogonality_error:.3e}, det R = {det:.6}"
+    )]
     NotARotation {
         /// Frobenius norm of `RᵀR − I`.
         orthogonality_error: f64,
@@ -83,7 +85,9 @@ pub enum IkError {
     #[error("singular configuration: {0}")]
     Singular(String),
     /// An iterative or numeric method did not converge.
-    #[error("did not converge after {iterations} iterations: position error {position_error:.3e} m, orientation error {orientation_error:.3e} rad")]
+    #[error(
+        "did not converge after {iterations} iterations: position error {position_error:.3e} m, orientation error {orientation_error:.3e} rad"
+    )]
     NotConverged {
         /// Iterations spent.
         iterations: usize,
@@ -142,7 +146,11 @@ pub fn translation(t: &Matrix4<f64>) -> Vector3<f64> {
 /// Rotation angle of `a`ᵀ`b`, radians, accurate for small angles.
 pub fn rotation_angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
     let m = a.transpose() * b;
-    let sin_half_vec = Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]);
+    let sin_half_vec = Vector3::new(
+        m[(2, 1)] - m[(1, 2)],
+        m[(0, 2)] - m[(2, 0)],
+        m[(1, 0)] - m[(0, 1)],
+    );
     let s = 0.5 * sin_half_vec.norm();
     let c = 0.5 * (m.trace() - 1.0);
     s.atan2(c)
@@ -152,7 +160,11 @@ pub fn rotation_angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
 pub fn wrap_angle(x: f64) -> f64 {
     let two_pi = std::f64::consts::TAU;
     let y = (x + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
-    if y >= std::f64::consts::PI { y - two_pi } else { y }
+    if y >= std::f64::consts::PI {
+        y - two_pi
+    } else {
+        y
+    }
 }
 
 /// Verifies `q` through forward kinematics and builds a [`Solution`]: revolute joints

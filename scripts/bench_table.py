@@ -51,3 +51,21 @@ if all(ref.values()):
     if interp:
         print(f"| interpreter | {interp:.1f} | {interp / ref['hand-written']:.2f}× |")
     print(f"| six `sin_cos` alone | {ref['sin_cos-x6']:.1f} | {ref['sin_cos-x6'] / ref['hand-written']:.2f}× |")
+
+scan_rows = sorted({g.split("/", 1)[1] for g, _ in results if g.startswith("scan-paper-grid/")})
+if scan_rows:
+    print()
+    print("| paper cylindrical grid, 3,672,360 dets, all cores | generated (s) | interpreter (s) | ratio | generated dets/s |")
+    print("|---|---:|---:|---:|---:|")
+    for r in scan_rows:
+        g = results.get((f"scan-paper-grid/{r}", "generated"))
+        i = results.get((f"scan-paper-grid/{r}", "interpreter"))
+        if g and i:
+            print(f"| {r} | {g / 1e9:.3f} | {i / 1e9:.3f} | {i / g:.1f}× | {3672360 / (g / 1e9):.3g} |")
+det = {n: results.get(("det-per-core/cylindrical1-duj", n)) for n in ("generated", "interpreter")}
+if all(det.values()):
+    print()
+    print("| determinant, one core, cylindrical1-duj | ns/det | dets/s | ratio |")
+    print("|---|---:|---:|---:|")
+    print(f"| generated | {det['generated']:.1f} | {1e9 / det['generated']:.3g} | {det['interpreter'] / det['generated']:.1f}× |")
+    print(f"| interpreter (LU) | {det['interpreter']:.1f} | {1e9 / det['interpreter']:.3g} | 1.0× |")

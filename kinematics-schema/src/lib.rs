@@ -7,6 +7,7 @@
 mod diagnostics;
 mod expr;
 pub mod model;
+pub mod structure;
 mod validate;
 
 pub use diagnostics::{Diagnostic, Diagnostics};

@@ -557,7 +557,7 @@ pub(crate) fn parse(source: &str, file: &str) -> Result<RobotModel, Diagnostics>
     let ik = get(doc, "ik").and_then(|v| ik_spec(&mut cx, v, &rows, &joints, &uses, convention));
 
     if cx.diags.is_empty() {
-        Ok(RobotModel {
+        let model = RobotModel {
             name,
             description,
             convention,
@@ -568,7 +568,21 @@ pub(crate) fn parse(source: &str, file: &str) -> Result<RobotModel, Diagnostics>
             tool,
             ranges,
             ik,
-        })
+        };
+        // The solvers named in [ik] are claims about the table: check them here, so the derive
+        // macro (at compile time) and the run-time loader reject a mismatch alike.
+        if model.ik.is_some()
+            && let Err(message) = crate::structure::check_structure(&model)
+        {
+            let span = get(doc, "ik").map_or(0..0, |v| v.span());
+            return Err(Diagnostics::single(Diagnostic::at(
+                file,
+                source,
+                span,
+                format!("[ik] does not match the DH rows: {message}"),
+            )));
+        }
+        Ok(model)
     } else {
         let mut items = cx.diags;
         items.sort_by_key(|d| (d.line, d.column));

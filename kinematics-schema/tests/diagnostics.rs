@@ -134,3 +134,18 @@ fn all_problems_reported_together_sorted() {
         "sorted by position: {errs:#?}"
     );
 }
+
+#[test]
+fn ik_section_must_match_the_dh_rows() {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../robots/toml/cylindrical2-duj.toml"
+    );
+    let good = std::fs::read_to_string(path).unwrap();
+    assert!(parse_str(&good, "cyl2.toml").unwrap().ik.is_some());
+    let bad = good
+        .replace("whole = \"cylindrical2-duj\"", "")
+        .replace("arm = \"cylindrical2\"", "arm = \"spherical\"");
+    let e = one(&bad, "[ik] does not match the DH rows");
+    assert!(e.contains("arm = \"spherical\""), "{e}");
+}

@@ -83,6 +83,43 @@ fn check_set(robot: &dyn Kinematics, set: &[Solution], target: &Matrix4<f64>) {
     }
 }
 
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Match {
+    Exact,
+    NearSingular,
+    None,
+}
+
+/// Whether `q` is one of `set`: within 1e-6 (wrapped), or after refining `q` by a tight
+/// Newton polish, or — at a near-singular configuration (|det J| < 1e-4), where an FK
+/// tolerance of 1e-10 pins the joints down only to about 1e-10 / σ_min — within 1e-4.
+fn same_solution(
+    robot: &dyn Kinematics,
+    set: &[Solution],
+    q: &[f64],
+    target: &Matrix4<f64>,
+) -> Match {
+    if contains(robot, set, q, 1e-6) {
+        return Match::Exact;
+    }
+    let tight = NumericOptions {
+        position_tolerance: 1e-14,
+        orientation_tolerance: 1e-14,
+        max_iterations: 60,
+        ..NumericOptions::default()
+    };
+    if let Ok(p) = numeric::solve(robot, target, q, &tight)
+        && contains(robot, set, &p.joints, 1e-6)
+    {
+        return Match::Exact;
+    }
+    let near_singular = robot.det(q).map(|d| d.abs() < 1e-4).unwrap_or(false);
+    if near_singular && contains(robot, set, q, 1e-4) {
+        return Match::NearSingular;
+    }
+    Match::None
+}
+
 fn pose_of(v: &serde_json::Value) -> Matrix4<f64> {
     let mut pose = Matrix4::zeros();
     for i in 0..4 {
@@ -231,6 +268,9 @@ struct Tally {
     /// Solutions the complete solver found that LM did not (LM is not complete).
     lm_missed: usize,
     uncertified: usize,
+    /// LM solutions matched only to 1e-4 at a near-singular configuration (`|det J| < 1e-4`),
+    /// where FK to 1e-10 fixes the joints only to about `1e-10 / σ_min`.
+    near_singular_matches: usize,
     iterative_missed_poses: usize,
     iterative_missed_solutions: usize,
     iterative_found_nothing: usize,
@@ -262,18 +302,22 @@ fn completeness_run(name: &str, family: Family, poses: usize, starts: usize, see
         let found = numeric::many_start(&r, &t, starts, seed ^ (k as u64 * 7919), &lm);
         tally.lm_solutions += found.len();
         for s in &found {
-            if !contains(&r, &res.solutions, &s.joints, 1e-6) {
-                tally.complete_missed += 1;
-                eprintln!(
-                    "{name} {family:?}: complete solver missed {:?} (pose from {q:?})",
-                    s.joints
-                );
+            match same_solution(&r, &res.solutions, &s.joints, &t) {
+                Match::Exact => {}
+                Match::NearSingular => tally.near_singular_matches += 1,
+                Match::None => {
+                    tally.complete_missed += 1;
+                    eprintln!(
+                        "{name} {family:?}: complete solver missed {:?} (pose from {q:?})",
+                        s.joints
+                    );
+                }
             }
         }
         tally.lm_missed += res
             .solutions
             .iter()
-            .filter(|s| !contains(&r, &found, &s.joints, 1e-6))
+            .filter(|s| same_solution(&r, &found, &s.joints, &t) == Match::None)
             .count();
 
         // The paper's iterative method (A's implementation) against the complete set.
@@ -283,7 +327,7 @@ fn completeness_run(name: &str, family: Family, poses: usize, starts: usize, see
         for s in &it {
             assert!(fk_error(&r, &s.joints, &t) < 1e-9);
             assert!(
-                contains(&r, &res.solutions, &s.joints, 1e-6),
+                same_solution(&r, &res.solutions, &s.joints, &t) != Match::None,
                 "{name} {family:?}: iterative solution {:?} not in the complete set",
                 s.joints
             );
@@ -291,7 +335,7 @@ fn completeness_run(name: &str, family: Family, poses: usize, starts: usize, see
         let missed = res
             .solutions
             .iter()
-            .filter(|s| !contains(&r, &it, &s.joints, 1e-6))
+            .filter(|s| same_solution(&r, &it, &s.joints, &t) == Match::None)
             .count();
         if missed > 0 {
             tally.iterative_missed_poses += 1;
@@ -390,7 +434,8 @@ fn articulated_count_distribution_matches_errata() {
         let t = r.fk(&q).unwrap();
         let res = complete::solve_all_detailed(&r, &t).unwrap();
         assert!(contains(&r, &res.solutions, &q, 1e-6));
-        assert!(res.solutions.len() % 4 == 0 || !res.certified, "{q:?}");
+        // Every arm root carries the two wrist twins, so the count is even.
+        assert!(res.solutions.len().is_multiple_of(2), "{q:?}");
         *hist.entry(res.solutions.len()).or_default() += 1;
     }
     let share = |k: &[usize]| {
@@ -406,6 +451,8 @@ fn articulated_count_distribution_matches_errata() {
     assert!((share(&[8]) - 0.12).abs() < 0.07, "{hist:?}");
     assert!((share(&[4]) - 0.08).abs() < 0.06, "{hist:?}");
     assert!(share(&[20, 24]) < 0.05, "{hist:?}");
+    // Counts are multiples of 4 in every pose the ERRATA's independent check and this one
+    // saw (a count of 18 here once exposed a missed near-singular root).
     let odd: usize = hist
         .iter()
         .filter(|(k, _)| ![4, 8, 12, 16, 20, 24].contains(k))
@@ -539,35 +586,49 @@ fn base_and_tool_transforms_are_handled() {
     }
 }
 
-/// The full-size version: 1000 poses per family and robot, 300 LM starts each. Run in release.
+fn big_run(name: &str, families: &[Family]) {
+    for &family in families {
+        let t = completeness_run(name, family, 1000, 300, 808);
+        eprintln!(
+            "SUMMARY {name} {family:?}: poses {}, complete {} solutions, LM {} (LM missed {}), complete missed {} (near-singular matches {}), uncertified {}, iterative missed ≥1 in {} poses ({} solutions), found nothing in {}, certificate held in {}",
+            t.poses,
+            t.complete_solutions,
+            t.lm_solutions,
+            t.lm_missed,
+            t.complete_missed,
+            t.near_singular_matches,
+            t.uncertified,
+            t.iterative_missed_poses,
+            t.iterative_missed_solutions,
+            t.iterative_found_nothing,
+            t.certificate_holds
+        );
+    }
+}
+
+/// The full-size version for Cylindrical I: 1000 poses per family, 300 LM starts each (run in
+/// release with `--ignored`).
 #[test]
 #[ignore]
-fn complete_vs_many_start_1000_poses() {
-    for (name, families) in [
-        ("cylindrical1-duj", &[Family::Random, Family::NearAxis][..]),
-        ("spherical-duj", &[Family::Random, Family::NearAxis][..]),
-        (
-            "articulated-duj",
-            &[Family::Random, Family::NearAxis, Family::NearBoundary][..],
-        ),
-    ] {
-        for &family in families {
-            let t = completeness_run(name, family, 1000, 300, 808);
-            eprintln!(
-                "SUMMARY {name} {family:?}: poses {}, complete {} solutions, LM {} (LM missed {}), complete missed {}, uncertified {}, iterative missed ≥1 in {} poses ({} solutions), found nothing in {}, certificate held in {}",
-                t.poses,
-                t.complete_solutions,
-                t.lm_solutions,
-                t.lm_missed,
-                t.complete_missed,
-                t.uncertified,
-                t.iterative_missed_poses,
-                t.iterative_missed_solutions,
-                t.iterative_found_nothing,
-                t.certificate_holds
-            );
-        }
-    }
+fn complete_vs_many_start_1000_poses_cylindrical1() {
+    big_run("cylindrical1-duj", &[Family::Random, Family::NearAxis]);
+}
+
+/// The full-size version for the spherical arm (see above).
+#[test]
+#[ignore]
+fn complete_vs_many_start_1000_poses_spherical() {
+    big_run("spherical-duj", &[Family::Random, Family::NearAxis]);
+}
+
+/// The full-size version for the articulated arm (see above).
+#[test]
+#[ignore]
+fn complete_vs_many_start_1000_poses_articulated() {
+    big_run(
+        "articulated-duj",
+        &[Family::Random, Family::NearAxis, Family::NearBoundary],
+    );
 }
 
 /// Count distribution and timing of the complete solver over 1000 articulated poses.
@@ -593,4 +654,42 @@ fn articulated_count_distribution_1000_poses() {
         "SUMMARY articulated counts {hist:?}, uncertified {uncertified}; solve time median {:.0} µs, p99 {:.0} µs, max {:.0} µs",
         times[500], times[990], times[999]
     );
+}
+
+/// Release-mode timing of the complete solver and the certificate, 1000 random poses per robot.
+#[test]
+#[ignore]
+fn complete_solver_timings() {
+    for name in [
+        "cartesian-duj",
+        "cylindrical1-duj",
+        "cylindrical2-duj",
+        "spherical-duj",
+        "articulated-duj",
+    ] {
+        let r = robot(name);
+        let prepared = complete::CompleteSolver::new(&r).unwrap();
+        let mut rng = SplitMix64::new(1001);
+        let mut solve = Vec::new();
+        let mut cert = Vec::new();
+        let mut holds = 0;
+        for _ in 0..1000 {
+            let q = sample(name, Family::Random, &mut rng);
+            let t = r.fk(&q).unwrap();
+            let t0 = std::time::Instant::now();
+            let res = prepared.solve(&t).unwrap();
+            solve.push(t0.elapsed().as_secs_f64() * 1e6);
+            std::hint::black_box(&res);
+            let t0 = std::time::Instant::now();
+            let c = prepared.certificate(&t).unwrap();
+            cert.push(t0.elapsed().as_secs_f64() * 1e6);
+            holds += usize::from(c.holds);
+        }
+        solve.sort_by(f64::total_cmp);
+        cert.sort_by(f64::total_cmp);
+        eprintln!(
+            "SUMMARY timing {name} (prepared CompleteSolver, DhRobot interpreter): complete median {:.1} µs, p99 {:.1} µs, max {:.1} µs; certificate median {:.2} µs, holds in {holds}/1000",
+            solve[500], solve[990], solve[999], cert[500]
+        );
+    }
 }

@@ -55,27 +55,41 @@
 //! than the rounding resolution of `p` (about `1e-8` in `τ` near a double root), which are
 //! numerically one double root anyway.
 //!
-//! *Articulated*: the box `(θ1, ψ) ∈ [−π, π)² × {σ = ±1}` is subdivided with interval
-//! arithmetic (outward-rounded to the last bit; `sin`/`cos` enclosures widened by `1e-15`):
-//! a box is discarded when the interval enclosure of `g1` or `g2` excludes 0, or when the
-//! Krawczyk operator `K(X) = m − Y g(m) + (I − Y G'(X))(X − m)` misses the box; it is
-//! **certified to hold exactly one root** when `K(X)` lies in the interior of `X` (Krawczyk's
-//! theorem; `G'(X)` is the interval Jacobian from forward-mode differentiation); otherwise it
-//! is contracted to `K(X) ∩ X` or bisected. Every root in a certified box is found (Newton from
-//! the box centre, checked to stay in the box). Boxes that reach [`MIN_BOX_WIDTH`] undecided
-//! (only near roots where the Jacobian of `(g1, g2)` is singular: double roots at tangencies,
-//! which Krawczyk can never certify) are clustered and polished by Newton, and whatever
-//! verifies is returned; [`CompleteSolve::certified`] is `false` then. So: **if
-//! `certified` is true, the returned set is provably every real solution** (up to the
-//! exclusion below and floating-point evaluation of FK in the final check); if false, every
-//! simple root is still certified and only the near-double ones rest on Newton.
+//! *Articulated*: for each `σ = ±1` the torus `(θ1, ψ)` is covered by boxes — only the two arcs
+//! `|e⊥·P| ≤ L` in θ1 (exact: `|g1 − e⊥·P| = L |e⊥·ŷ| / N ≤ L`), the whole circle when `P` is
+//! within `L` of the first axis — and subdivided with interval arithmetic (outward-rounded
+//! to the last bit; `sin`/`cos` enclosures widened by `1e-15`, above libm's error): a box is
+//! discarded when the interval enclosure of `g1` or `g2` excludes 0, or when the Krawczyk
+//! operator `K(X) = m − Y g(m) + (I − Y G'(X))(X − m)` misses it; it is **certified to hold
+//! exactly one root** when `K(X)` lies in the interior of `X` (Krawczyk's theorem; `G'(X)` is
+//! the interval Jacobian from forward-mode differentiation); otherwise it is contracted to
+//! `K(X) ∩ X` or bisected. The root of a certified box is found by Newton from the box centre
+//! (checked to stay in the box). Boxes that reach [`MIN_BOX_WIDTH`] undecided are clustered and
+//! polished by Newton, and whatever verifies is returned; [`CompleteSolve::certified`] is
+//! `false` then. That happens only where Krawczyk cannot conclude at that width: at (near-)
+//! double roots, where the Jacobian of `(g1, g2)` is singular (two solutions merging at a
+//! tangency), and at roots within about `1e-5` of the wrist singularity, where the curvature
+//! of `g` grows like `L/N²` (the minimum width `1e-11` was chosen so that a root at
+//! `|c5 c6| ≈ 5e-6`, found by many-start LM, is certified). In 1000 random articulated poses
+//! (wrist within ±50°) no box was undecided.
 //!
-//! *Exclusion common to all arms*: solutions with `|c5 c6| <` [`MIN_C5C6`] are not sought.
-//! They sit within `acos(1 − 1e-6)`-ish of the wrist singularity (θ5 or θ6 within about
-//! 0.00006° of ±90°, far outside any DUJ wrist's range), where θ4 is undefined and solutions
-//! come in continua. Arm singular continua (a forearm origin exactly on the first joint axis,
-//! where θ or θ1 is free) are likewise skipped and counted in
-//! [`CompleteSolve::singular_skipped`].
+//! So: **with `certified`, every root of the reduced system is provably found** (up to the
+//! exclusion below). Each root is one arm configuration and carries the two wrist twins, which
+//! are returned if they close FK to [`ACCEPT_TOLERANCE`] after polishing; near the wrist
+//! singularity the wrist inverse loses accuracy (ERRATA) and the polish restores it.
+//!
+//! *Exclusion common to all arms*: solutions with `|c5 c6| <` [`MIN_C5C6`] are not sought:
+//! θ5 or θ6 within about `1e-6` rad (0.00006°) of ±90°, far outside any DUJ wrist's range,
+//! where θ4 is undefined and solutions come in continua. Arm singular continua (a forearm
+//! origin exactly on the first joint axis, where θ or θ1 is free) are likewise skipped and
+//! counted in [`CompleteSolve::singular_skipped`].
+//!
+//! # Cost (release build, this machine, 1000 random poses, wrist within ±50°)
+//! Cylindrical I and spherical: a polynomial of degree 6 / 4 and at most 8 FK checks, a few
+//! microseconds. Articulated: median ≈ 80 µs, 99th percentile ≈ 2 ms (poses whose wrist
+//! centre is near the first axis or with the elbow folded, where the θ1 arcs are wide and roots
+//! crowd), ≈ 1.5 µs per box. That is the price of the proof; [`fast_path_certificate`] tells a
+//! driver when the iterative method is already complete.
 //!
 //! # When the fast path suffices
 //! [`fast_path_certificate`] is a cheap sufficient condition under which the iterative method
@@ -639,11 +653,39 @@ fn forearm_reference(
     })
 }
 
-/// Everything the reduced solvers need about one robot and one target.
-struct Setup<'a> {
+/// A robot prepared for the complete solver: its `[ik]` structure read and checked once
+/// (DH structure, and the reference forearm geometry cross-checked against the robot's own
+/// forearm chain at two configurations), so that per-pose calls do no set-up work.
+///
+/// Frames and units as everywhere: poses `T_base_last` in metres, joints in radians /
+/// metres; `[base]` and `[tool]` transforms are handled.
+pub struct CompleteSolver<'a> {
     robot: &'a dyn Kinematics,
     structure: IkStructure,
     wrist: WristGeometry,
+    /// Wrist offset `L`, metres (0 for a spherical wrist).
+    l: f64,
+    /// `frame0_T_base`, if the robot has a `[base]` transform.
+    base_inv: Option<Matrix4<f64>>,
+    /// `last_T_H`, if the robot has a `[tool]` transform.
+    tool_inv: Option<Matrix4<f64>>,
+}
+
+impl std::fmt::Debug for CompleteSolver<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CompleteSolver")
+            .field("robot", &self.robot.name())
+            .field("arm", &self.structure.arm.solver)
+            .field("l", &self.l)
+            .finish()
+    }
+}
+
+/// Everything the reduced solvers need about one robot and one target.
+struct Setup<'s> {
+    robot: &'s dyn Kinematics,
+    structure: &'s IkStructure,
+    wrist: &'s WristGeometry,
     /// Wrist offset `L`, metres.
     l: f64,
     /// `{H}` origin and y axis in frame 0.
@@ -653,8 +695,12 @@ struct Setup<'a> {
     target: Matrix4<f64>,
 }
 
-impl<'a> Setup<'a> {
-    fn new(robot: &'a dyn Kinematics, target: &Matrix4<f64>) -> Result<Self, IkError> {
+impl<'a> CompleteSolver<'a> {
+    /// Prepares `robot`. Errors: [`IkError::Unsupported`] without an `[ik]` section, with a
+    /// DH structure that does not match the named solvers, with an offset DUJ wrist on an arm
+    /// the reduction does not cover (PUMA), or if the forearm chain disagrees with the named
+    /// arm's reference geometry.
+    pub fn new(robot: &'a dyn Kinematics) -> Result<Self, IkError> {
         let model = robot.model();
         let structure = ik_structure(model)
             .map_err(IkError::Unsupported)?
@@ -669,25 +715,43 @@ impl<'a> Setup<'a> {
             WristStructure::Spherical { .. } => 0.0,
         };
         let wrist = WristGeometry::from_robot(robot)?;
-        // {H} = last · tool⁻¹, then into frame 0.
-        let mut t_h = *target;
-        if let Some(tool) = &model.tool {
-            t_h *= inverse_rigid(&fixed(tool));
-        }
-        if let Some(base) = &model.base {
-            t_h = inverse_rigid(&fixed(base)) * t_h;
-        }
-        let p = translation(&t_h);
-        let y = Vector3::new(t_h[(0, 1)], t_h[(1, 1)], t_h[(2, 1)]);
-        Ok(Setup {
+        let solver = CompleteSolver {
             robot,
             structure,
             wrist,
             l,
-            p,
-            y,
+            base_inv: model.base.as_ref().map(|b| inverse_rigid(&fixed(b))),
+            tool_inv: model.tool.as_ref().map(|t| inverse_rigid(&fixed(t))),
+        };
+        if l != 0.0 {
+            solver.check_forearm()?;
+        }
+        Ok(solver)
+    }
+
+    /// The robot this solver was prepared for.
+    pub fn robot(&self) -> &'a dyn Kinematics {
+        self.robot
+    }
+
+    fn setup(&self, target: &Matrix4<f64>) -> Setup<'_> {
+        // {H} = last · tool⁻¹, then into frame 0.
+        let mut t_h = *target;
+        if let Some(tool_inv) = &self.tool_inv {
+            t_h *= tool_inv;
+        }
+        if let Some(base_inv) = &self.base_inv {
+            t_h = base_inv * t_h;
+        }
+        Setup {
+            robot: self.robot,
+            structure: &self.structure,
+            wrist: &self.wrist,
+            l: self.l,
+            p: translation(&t_h),
+            y: Vector3::new(t_h[(0, 1)], t_h[(1, 1)], t_h[(2, 1)]),
             target: *target,
-        })
+        }
     }
 
     /// Cross-checks the reference forearm geometry against the robot's own forearm chain at
@@ -695,7 +759,6 @@ impl<'a> Setup<'a> {
     fn check_forearm(&self) -> Result<(), IkError> {
         let arm = &self.structure.arm;
         let model = self.robot.model();
-        let base_inv = model.base.as_ref().map(|b| inverse_rigid(&fixed(b)));
         for sample in [[0.31, -0.73, 0.52], [-1.9, 2.3, 0.87]] {
             let mut q = vec![0.0; self.robot.dof()];
             let mut x = [0.0; 3];
@@ -705,20 +768,20 @@ impl<'a> Setup<'a> {
             }
             let Some((z, p)) = forearm_reference(arm.solver, arm.lengths, &x) else {
                 return Err(IkError::Unsupported(format!(
-                    "complete solver: no reduction for the {:?} arm",
-                    arm.solver
+                    "complete solver: no reduction for an offset DUJ wrist on the {:?} arm of `{}`",
+                    arm.solver, model.name
                 )));
             };
             let mut t = self
                 .robot
                 .forearm_unchecked(&q)
                 .ok_or_else(|| IkError::Unsupported("no forearm chain".into()))?;
-            if let Some(b) = &base_inv {
+            if let Some(b) = &self.base_inv {
                 t = b * t;
             }
             let z_chain = Vector3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]);
             let err = (z_chain - z).norm() + (translation(&t) - p).norm();
-            if !(err < 1e-9) {
+            if err.is_nan() || err >= 1e-9 {
                 return Err(IkError::Unsupported(format!(
                     "complete solver: robot `{}`'s forearm chain does not match the {:?} reference geometry (error {err:.3e})",
                     model.name, arm.solver
@@ -762,10 +825,10 @@ fn finish(
             let joint = &model.joints[j];
             if joint.kind == JointKind::Revolute {
                 v = crate::ik::types::wrap_angle(v);
-            } else if let Some(l) = joint.limits {
-                if v < l.min - 1e-12 || v > l.max + 1e-12 {
-                    in_limits = false;
-                }
+            } else if let Some(l) = joint.limits
+                && (v < l.min - 1e-12 || v > l.max + 1e-12)
+            {
+                in_limits = false;
             }
             q[j] = v;
         }
@@ -792,22 +855,21 @@ fn finish(
         for w in wrist {
             setup.wrist.scatter(&w.angles, &mut q);
             let mut s = verify(robot, &setup.target, q.clone(), 0, Method::Complete);
-            if s.position_error > 1e-13 || s.orientation_error > 1e-13 {
-                if let Ok(p) = numeric::solve(robot, &setup.target, &q, &polish) {
-                    let better = p.position_error + p.orientation_error
-                        < s.position_error + s.orientation_error;
-                    // Near the wrist singularity the closed-form wrist angles can be off by
-                    // more than 1e-6 rad; the polished point is FK-verified below, and a jump
-                    // to another solution is caught by the dedupe.
-                    if better && numeric::joint_distance(robot, &p.joints, &s.joints) < 1e-3 {
-                        s = verify(
-                            robot,
-                            &setup.target,
-                            p.joints,
-                            p.iterations,
-                            Method::Complete,
-                        );
-                    }
+            let rough = s.position_error > 1e-12 || s.orientation_error > 1e-12;
+            if rough && let Ok(p) = numeric::solve(robot, &setup.target, &q, &polish) {
+                let better =
+                    p.position_error + p.orientation_error < s.position_error + s.orientation_error;
+                // Near the wrist singularity the closed-form wrist angles can be off by more
+                // than 1e-6 rad; the polished point is FK-verified below, and a jump to
+                // another solution is caught by the dedupe.
+                if better && numeric::joint_distance(robot, &p.joints, &s.joints) < 1e-3 {
+                    s = verify(
+                        robot,
+                        &setup.target,
+                        p.joints,
+                        p.iterations,
+                        Method::Complete,
+                    );
                 }
             }
             if s.position_error <= ACCEPT_TOLERANCE && s.orientation_error <= ACCEPT_TOLERANCE {
@@ -1233,7 +1295,8 @@ fn sort_solutions(v: &mut [Solution]) {
 }
 
 /// Every real solution for `target` (`T_base_last`, metres) with the bookkeeping of the
-/// reduction; see the module docs for the method, the guarantee and its exclusions.
+/// reduction; see the module docs for the method, the guarantee and its exclusions. Prepares
+/// the robot on every call; hold a [`CompleteSolver`] to solve many poses.
 ///
 /// An empty [`CompleteSolve::solutions`] means no real solution exists (with `certified`, a
 /// proof). Errors: a bad pose ([`validate_pose`]); [`IkError::Unsupported`] for robots
@@ -1244,56 +1307,83 @@ pub fn solve_all_detailed(
     target: &Matrix4<f64>,
 ) -> Result<CompleteSolve, IkError> {
     validate_pose(target)?;
-    let setup = Setup::new(robot, target)?;
-    let mut stats = CompleteSolve {
-        solutions: Vec::new(),
-        reduction: Reduction::Decoupled,
-        certified: true,
-        reduced_roots: 0,
-        certified_roots: 0,
-        unresolved_boxes: 0,
-        boxes: 0,
-        singular_skipped: 0,
-    };
-    if setup.l == 0.0 {
-        // Decoupled: the closed form is complete (every arm branch × every wrist solution).
-        match closed_form::decoupled(robot, target) {
-            Ok(mut v) => {
-                stats.reduced_roots = v.len();
-                sort_solutions(&mut v);
-                stats.solutions = v;
+    CompleteSolver::new(robot)?.solve(target)
+}
+
+impl CompleteSolver<'_> {
+    /// [`solve_all_detailed`] for the prepared robot.
+    pub fn solve(&self, target: &Matrix4<f64>) -> Result<CompleteSolve, IkError> {
+        validate_pose(target)?;
+        let robot = self.robot;
+        let setup = self.setup(target);
+        let mut stats = CompleteSolve {
+            solutions: Vec::new(),
+            reduction: Reduction::Decoupled,
+            certified: true,
+            reduced_roots: 0,
+            certified_roots: 0,
+            unresolved_boxes: 0,
+            boxes: 0,
+            singular_skipped: 0,
+        };
+        if setup.l == 0.0 {
+            // Decoupled: the closed form is complete (every arm branch × every wrist solution).
+            match closed_form::decoupled(robot, target) {
+                Ok(mut v) => {
+                    stats.reduced_roots = v.len();
+                    sort_solutions(&mut v);
+                    stats.solutions = v;
+                }
+                Err(IkError::Unreachable { .. }) => {}
+                Err(IkError::Singular(_)) => stats.singular_skipped += 1,
+                Err(e) => return Err(e),
             }
-            Err(IkError::Unreachable { .. }) => {}
-            Err(IkError::Singular(_)) => stats.singular_skipped += 1,
-            Err(e) => return Err(e),
+            return Ok(stats);
         }
-        return Ok(stats);
+        let candidates = match setup.structure.arm.solver {
+            ArmSolver::Cartesian | ArmSolver::Cylindrical2 => {
+                stats.reduction = Reduction::Explicit;
+                explicit(&setup, &mut stats)
+            }
+            ArmSolver::Cylindrical1 | ArmSolver::Spherical => {
+                let (c, degree) = polynomial(&setup, &mut stats);
+                stats.reduction = Reduction::Polynomial { degree };
+                c
+            }
+            ArmSolver::Articulated => {
+                stats.reduction = Reduction::Subdivision;
+                articulated(&setup, &mut stats)?
+            }
+            ArmSolver::Puma => {
+                return Err(IkError::Unsupported(format!(
+                    "complete solver: no reduction for an offset DUJ wrist on the PUMA arm of `{}`",
+                    robot.name()
+                )));
+            }
+        };
+        finish(&setup, &candidates, &mut stats)?;
+        sort_solutions(&mut stats.solutions);
+        Ok(stats)
     }
-    setup.check_forearm()?;
-    let candidates = match setup.structure.arm.solver {
-        ArmSolver::Cartesian | ArmSolver::Cylindrical2 => {
-            stats.reduction = Reduction::Explicit;
-            explicit(&setup, &mut stats)
+
+    /// [`solve_all`] for the prepared robot.
+    pub fn solve_all(&self, target: &Matrix4<f64>) -> Result<Vec<Solution>, IkError> {
+        let s = self.solve(target)?;
+        if s.solutions.is_empty() {
+            return Err(IkError::Unreachable {
+                reason: format!(
+                    "complete solver ({:?}, {}): no real solution with |c5 c6| >= {MIN_C5C6:e}",
+                    s.reduction,
+                    if s.certified {
+                        "certified"
+                    } else {
+                        "not certified"
+                    }
+                ),
+            });
         }
-        ArmSolver::Cylindrical1 | ArmSolver::Spherical => {
-            let (c, degree) = polynomial(&setup, &mut stats);
-            stats.reduction = Reduction::Polynomial { degree };
-            c
-        }
-        ArmSolver::Articulated => {
-            stats.reduction = Reduction::Subdivision;
-            articulated(&setup, &mut stats)?
-        }
-        ArmSolver::Puma => {
-            return Err(IkError::Unsupported(format!(
-                "complete solver: no reduction for an offset DUJ wrist on the PUMA arm of `{}`",
-                robot.name()
-            )));
-        }
-    };
-    finish(&setup, &candidates, &mut stats)?;
-    sort_solutions(&mut stats.solutions);
-    Ok(stats)
+        Ok(s.solutions)
+    }
 }
 
 /// Every real solution for `target` (`T_base_last`, metres), verified by FK, distinct,
@@ -1358,8 +1448,9 @@ pub struct FastPathCertificate {
     pub reason: String,
 }
 
-/// Tests the contraction certificate for `target` (`T_base_last`, metres): costs a few dozen
-/// flops, no FK. When it holds, every solution is the unique fixed point of one (arm branch,
+/// Tests the contraction certificate for `target` (`T_base_last`, metres): a few dozen flops,
+/// no FK, once the robot is prepared (this free function prepares it on every call; hold a
+/// [`CompleteSolver`] to skip that). When it holds, every solution is the unique fixed point of one (arm branch,
 /// offset class) pair, so a driver may return the iterative method's solutions as complete
 /// after checking it found [`FastPathCertificate::solutions`] of them.
 ///
@@ -1369,10 +1460,18 @@ pub fn fast_path_certificate(
     target: &Matrix4<f64>,
 ) -> Result<FastPathCertificate, IkError> {
     validate_pose(target)?;
-    let setup = Setup::new(robot, target)?;
-    let (p, y, l) = (setup.p, setup.y, setup.l);
-    if l == 0.0 {
-        return Ok(FastPathCertificate {
+    CompleteSolver::new(robot)?.certificate(target)
+}
+
+impl CompleteSolver<'_> {
+    /// [`fast_path_certificate`] for the prepared robot (about 0.1 µs: no FK, no set-up).
+    pub fn certificate(&self, target: &Matrix4<f64>) -> Result<FastPathCertificate, IkError> {
+        validate_pose(target)?;
+        let robot = self.robot;
+        let setup = self.setup(target);
+        let (p, y, l) = (setup.p, setup.y, setup.l);
+        if l == 0.0 {
+            return Ok(FastPathCertificate {
             holds: true,
             solutions: None,
             branches: Vec::new(),
@@ -1380,132 +1479,133 @@ pub fn fast_path_certificate(
                 "zero wrist offset: position and orientation decouple, the closed form is complete"
                     .into(),
         });
-    }
-    let rho = p.x.hypot(p.y);
-    let rho_min = rho - l;
-    // Lipschitz bound of n∘ẑ_F over the ball, given ẑ_F at P and the bound on ẑ_F's own
-    // Lipschitz constant; None if the wrist singularity may be inside.
-    let kappa = |z0: Vector3<f64>, lip_z: f64| {
-        let n_min = (z0 + y).norm() - l * lip_z;
-        (n_min > 2.0 * MIN_C5C6).then(|| l * lip_z / n_min)
-    };
-    let status = |k: Option<f64>| match k {
-        Some(kappa) if kappa < 1.0 => BranchStatus::Contracting { kappa },
-        _ => BranchStatus::Inconclusive,
-    };
-    let arm = &setup.structure.arm;
-    let mut reason = String::new();
-    let branches = match arm.solver {
-        ArmSolver::Cartesian => vec![status(kappa(Vector3::z(), 0.0))],
-        ArmSolver::Cylindrical2 => {
-            if rho_min > 0.0 {
-                vec![status(kappa(Vector3::z(), 0.0))]
-            } else {
-                reason = format!("wrist centre within L of the first axis (ρ = {rho:.4} m)");
-                vec![BranchStatus::Inconclusive]
-            }
         }
-        ArmSolver::Cylindrical1 => {
-            if rho_min > 0.0 {
-                let z0 = Vector3::new(p.x / rho, p.y / rho, 0.0);
-                vec![status(kappa(z0, 1.0 / rho_min))]
-            } else {
-                reason = format!("wrist centre within L of the first axis (ρ = {rho:.4} m)");
-                vec![BranchStatus::Inconclusive]
-            }
-        }
-        ArmSolver::Spherical => {
-            let r = p.norm();
-            if rho_min > 0.0 && r > l {
-                let s = status(kappa(p / r, 1.0 / (r - l)));
-                vec![s, s]
-            } else {
-                reason = format!("wrist centre within L of the first axis (ρ = {rho:.4} m)");
-                vec![BranchStatus::Inconclusive; 2]
-            }
-        }
-        ArmSolver::Articulated => {
-            let ArmLengths::Articulated { l1, l2, l3 } = arm.lengths else {
-                return Err(IkError::Unsupported(
-                    "articulated arm without lengths".into(),
-                ));
-            };
-            let mut out = Vec::with_capacity(4);
-            for shoulder in [1.0, -1.0] {
-                let k3 = shoulder * rho - l1;
-                let d0 = k3.hypot(p.z);
-                let (d_lo, d_hi) = (d0 - l, d0 + l);
-                let (inner, outer) = ((l2 - l3).abs(), l2 + l3);
-                if d_lo > outer || d_hi < inner {
-                    out.extend([BranchStatus::Unreachable; 2]);
-                    continue;
+        let rho = p.x.hypot(p.y);
+        let rho_min = rho - l;
+        // Lipschitz bound of n∘ẑ_F over the ball, given ẑ_F at P and the bound on ẑ_F's own
+        // Lipschitz constant; None if the wrist singularity may be inside.
+        let kappa = |z0: Vector3<f64>, lip_z: f64| {
+            let n_min = (z0 + y).norm() - l * lip_z;
+            (n_min > 2.0 * MIN_C5C6).then(|| l * lip_z / n_min)
+        };
+        let status = |k: Option<f64>| match k {
+            Some(kappa) if kappa < 1.0 => BranchStatus::Contracting { kappa },
+            _ => BranchStatus::Inconclusive,
+        };
+        let arm = &setup.structure.arm;
+        let mut reason = String::new();
+        let branches = match arm.solver {
+            ArmSolver::Cartesian => vec![status(kappa(Vector3::z(), 0.0))],
+            ArmSolver::Cylindrical2 => {
+                if rho_min > 0.0 {
+                    vec![status(kappa(Vector3::z(), 0.0))]
+                } else {
+                    reason = format!("wrist centre within L of the first axis (ρ = {rho:.4} m)");
+                    vec![BranchStatus::Inconclusive]
                 }
-                if !(rho_min > 0.0 && d_lo > inner && d_hi < outer) {
-                    if reason.is_empty() {
-                        reason = format!(
-                            "shoulder branch {}: the ball |W − P| ≤ L meets an arm singularity (ρ = {rho:.4} m, reach {d0:.4} m in [{inner}, {outer}])",
-                            if shoulder > 0.0 { 0 } else { 1 }
-                        );
+            }
+            ArmSolver::Cylindrical1 => {
+                if rho_min > 0.0 {
+                    let z0 = Vector3::new(p.x / rho, p.y / rho, 0.0);
+                    vec![status(kappa(z0, 1.0 / rho_min))]
+                } else {
+                    reason = format!("wrist centre within L of the first axis (ρ = {rho:.4} m)");
+                    vec![BranchStatus::Inconclusive]
+                }
+            }
+            ArmSolver::Spherical => {
+                let r = p.norm();
+                if rho_min > 0.0 && r > l {
+                    let s = status(kappa(p / r, 1.0 / (r - l)));
+                    vec![s, s]
+                } else {
+                    reason = format!("wrist centre within L of the first axis (ρ = {rho:.4} m)");
+                    vec![BranchStatus::Inconclusive; 2]
+                }
+            }
+            ArmSolver::Articulated => {
+                let ArmLengths::Articulated { l1, l2, l3 } = arm.lengths else {
+                    return Err(IkError::Unsupported(
+                        "articulated arm without lengths".into(),
+                    ));
+                };
+                let mut out = Vec::with_capacity(4);
+                for shoulder in [1.0, -1.0] {
+                    let k3 = shoulder * rho - l1;
+                    let d0 = k3.hypot(p.z);
+                    let (d_lo, d_hi) = (d0 - l, d0 + l);
+                    let (inner, outer) = ((l2 - l3).abs(), l2 + l3);
+                    if d_lo > outer || d_hi < inner {
+                        out.extend([BranchStatus::Unreachable; 2]);
+                        continue;
                     }
-                    out.extend([BranchStatus::Inconclusive; 2]);
-                    continue;
+                    if !(rho_min > 0.0 && d_lo > inner && d_hi < outer) {
+                        if reason.is_empty() {
+                            reason = format!(
+                                "shoulder branch {}: the ball |W − P| ≤ L meets an arm singularity (ρ = {rho:.4} m, reach {d0:.4} m in [{inner}, {outer}])",
+                                if shoulder > 0.0 { 0 } else { 1 }
+                            );
+                        }
+                        out.extend([BranchStatus::Inconclusive; 2]);
+                        continue;
+                    }
+                    let cos_g = |d: f64| (d * d - l2 * l2 - l3 * l3) / (2.0 * l2 * l3);
+                    let max_cos2 = cos_g(d_lo).powi(2).max(cos_g(d_hi).powi(2));
+                    let sin_min = (1.0 - max_cos2).max(0.0).sqrt();
+                    let lip_z = 1.0 / rho_min + 1.0 / (l3 * sin_min);
+                    let theta1 = p.y.atan2(p.x)
+                        + if shoulder > 0.0 {
+                            0.0
+                        } else {
+                            std::f64::consts::PI
+                        };
+                    let (s1, c1) = theta1.sin_cos();
+                    let k = c1 * p.x + s1 * p.y - l1;
+                    let m = (k * k + p.z * p.z + l3 * l3 - l2 * l2) / (2.0 * l3);
+                    let base = p.z.atan2(k);
+                    let delta = (m / k.hypot(p.z)).clamp(-1.0, 1.0).acos();
+                    for psi in [base + delta, base - delta] {
+                        let (sp, cp) = psi.sin_cos();
+                        out.push(status(kappa(Vector3::new(c1 * cp, s1 * cp, sp), lip_z)));
+                    }
                 }
-                let cos_g = |d: f64| (d * d - l2 * l2 - l3 * l3) / (2.0 * l2 * l3);
-                let max_cos2 = cos_g(d_lo).powi(2).max(cos_g(d_hi).powi(2));
-                let sin_min = (1.0 - max_cos2).max(0.0).sqrt();
-                let lip_z = 1.0 / rho_min + 1.0 / (l3 * sin_min);
-                let theta1 = p.y.atan2(p.x)
-                    + if shoulder > 0.0 {
-                        0.0
-                    } else {
-                        std::f64::consts::PI
-                    };
-                let (s1, c1) = theta1.sin_cos();
-                let k = c1 * p.x + s1 * p.y - l1;
-                let m = (k * k + p.z * p.z + l3 * l3 - l2 * l2) / (2.0 * l3);
-                let base = p.z.atan2(k);
-                let delta = (m / k.hypot(p.z)).clamp(-1.0, 1.0).acos();
-                for psi in [base + delta, base - delta] {
-                    let (sp, cp) = psi.sin_cos();
-                    out.push(status(kappa(Vector3::new(c1 * cp, s1 * cp, sp), lip_z)));
-                }
+                out
             }
-            out
+            ArmSolver::Puma => {
+                return Err(IkError::Unsupported(format!(
+                    "fast-path certificate: no reduction for an offset DUJ wrist on the PUMA arm of `{}`",
+                    robot.name()
+                )));
+            }
+        };
+        let holds = branches
+            .iter()
+            .all(|b| !matches!(b, BranchStatus::Inconclusive));
+        let contracting = branches
+            .iter()
+            .filter(|b| matches!(b, BranchStatus::Contracting { .. }))
+            .count();
+        let worst = branches
+            .iter()
+            .filter_map(|b| match b {
+                BranchStatus::Contracting { kappa } => Some(*kappa),
+                _ => None,
+            })
+            .fold(0.0, f64::max);
+        if holds {
+            reason = format!(
+                "{contracting} contracting branch(es), largest Lipschitz bound {worst:.3}; the rest unreachable"
+            );
+        } else if reason.is_empty() {
+            reason = "a branch's fixed-point map is not provably contracting (Lipschitz bound >= 1 or the wrist singularity may be inside the ball)".into();
         }
-        ArmSolver::Puma => {
-            return Err(IkError::Unsupported(format!(
-                "fast-path certificate: no reduction for an offset DUJ wrist on the PUMA arm of `{}`",
-                robot.name()
-            )));
-        }
-    };
-    let holds = branches
-        .iter()
-        .all(|b| !matches!(b, BranchStatus::Inconclusive));
-    let contracting = branches
-        .iter()
-        .filter(|b| matches!(b, BranchStatus::Contracting { .. }))
-        .count();
-    let worst = branches
-        .iter()
-        .filter_map(|b| match b {
-            BranchStatus::Contracting { kappa } => Some(*kappa),
-            _ => None,
+        Ok(FastPathCertificate {
+            holds,
+            solutions: holds.then_some(4 * contracting),
+            branches,
+            reason,
         })
-        .fold(0.0, f64::max);
-    if holds {
-        reason = format!(
-            "{contracting} contracting branch(es), largest Lipschitz bound {worst:.3}; the rest unreachable"
-        );
-    } else if reason.is_empty() {
-        reason = "a branch's fixed-point map is not provably contracting (Lipschitz bound >= 1 or the wrist singularity may be inside the ball)".into();
     }
-    Ok(FastPathCertificate {
-        holds,
-        solutions: holds.then_some(4 * contracting),
-        branches,
-        reason,
-    })
 }
 
 #[cfg(test)]

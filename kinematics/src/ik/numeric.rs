@@ -21,10 +21,13 @@
 //! - `μ` is the Levenberg–Marquardt parameter, adapted from the gain ratio (actual over
 //!   predicted decrease of `½|e|²`, Nielsen's update): small steps are Gauss–Newton, so
 //!   convergence is quadratic at regular solutions;
-//! - `λ_s² = (1 − (σ_min/ε)²) λ_max²` when the smallest singular value `σ_min` drops below
-//!   `ε` ([`NumericOptions::singular_threshold`]) and 0 otherwise (Nakamura–Hanafusa /
-//!   Maciejewski–Klein singular-value damping): near a singularity the step stays bounded
-//!   (`|Δq| ≤ |e| / (2λ)` along the weak direction) instead of blowing up.
+//! - `λ_s² = (1 − (σ_min/ε)²) · min(λ_max², |e|²)` when the smallest singular value `σ_min`
+//!   drops below `ε` ([`NumericOptions::singular_threshold`]) and 0 otherwise (the
+//!   singular-value damping of Nakamura–Hanafusa / Maciejewski–Klein, scaled down with the
+//!   residual as in Sugihara's LM damping): near a singularity the step along the weak
+//!   direction stays bounded by `|e| / (2λ)` instead of blowing up, and as the residual
+//!   vanishes the damping vanishes with it, so a target at a singular configuration is still
+//!   reached quickly (a fixed damping would make the last digits converge linearly).
 //!
 //! Steps are additionally capped at [`NumericOptions::max_step`] (∞-norm, radians or metres),
 //! and a step is only accepted if it decreases the cost.

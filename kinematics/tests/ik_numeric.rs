@@ -461,3 +461,43 @@ fn solves_the_paper_robots() {
         }
     }
 }
+
+/// Release-mode timing of `numeric::solve` (seeds 0.1 rad away and uniformly random), 1000
+/// random poses per robot: `cargo test --release -p kinematics --test ik_numeric -- --ignored
+/// --nocapture`.
+#[test]
+#[ignore]
+fn numeric_timings() {
+    let opts = NumericOptions::default();
+    for name in ["ur5e", "puma560", "articulated-duj"] {
+        let r = robot(name);
+        let mut rng = SplitMix64::new(61);
+        let (mut near, mut far, mut far_ok, mut iters) = (Vec::new(), Vec::new(), 0, Vec::new());
+        for _ in 0..1000 {
+            let q = random_q(&mut rng, 6);
+            let t = r.fk(&q).unwrap();
+            let seed: Vec<f64> = q.iter().map(|x| x + rng.uniform(-0.1, 0.1)).collect();
+            let t0 = std::time::Instant::now();
+            let s = numeric::solve(&r, &t, &seed, &opts);
+            near.push(t0.elapsed().as_secs_f64() * 1e6);
+            if let Ok(s) = s {
+                iters.push(s.iterations);
+            }
+            let seed = random_q(&mut rng, 6);
+            let t0 = std::time::Instant::now();
+            far_ok += usize::from(numeric::solve(&r, &t, &seed, &opts).is_ok());
+            far.push(t0.elapsed().as_secs_f64() * 1e6);
+        }
+        near.sort_by(f64::total_cmp);
+        far.sort_by(f64::total_cmp);
+        iters.sort();
+        eprintln!(
+            "SUMMARY numeric {name}: near seed median {:.1} µs (p99 {:.1}), {} iterations median, {}/1000 converged; random seed median {:.1} µs, {far_ok}/1000 converged",
+            near[500],
+            near[990],
+            iters[iters.len() / 2],
+            iters.len(),
+            far[500]
+        );
+    }
+}

@@ -2,6 +2,16 @@
 //! offset DUJ wrist, by reducing the 6-equation system to a small problem in the regional
 //! arm's variables and isolating all of its roots with a stated guarantee.
 //!
+//! # API
+//! - [`solve_all`] / [`solve_all_detailed`]: every solution of one pose (the detailed form adds
+//!   the reduction used, whether the root isolation is certified, and counters);
+//! - [`fast_path_certificate`]: whether the iterative method is provably complete for a pose;
+//! - [`CompleteSolver`]: the same three on a robot prepared once (use it for many poses: the
+//!   free functions re-read the `[ik]` structure on every call).
+//!
+//! Every solution has [`Method::Complete`] (or [`Method::ClosedForm`] where the wrist
+//! decouples), FK errors measured by [`verify`], revolute joints wrapped to `[−π, π)`.
+//!
 //! # The reduction (ERRATA, "the offset vector needs no wrist angles")
 //! Let `{H}` be the DUJ wrist's last frame (the robot's last frame without its `[tool]`),
 //! `P` its commanded origin and `ŷ` its commanded y axis, both in frame 0 (the frame before the

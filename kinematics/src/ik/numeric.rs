@@ -1,5 +1,5 @@
 //! Numeric inverse kinematics for any robot: damped least squares (Whitney's resolved-rate
-//! method, the paper's ref. [14], made robust) inside a Levenberg–Marquardt loop.
+//! method, the paper's ref. \[14\], made robust) inside a Levenberg–Marquardt loop.
 //!
 //! # Problem
 //! For a target pose `T_target = (R_t, p_t)` (the last frame in the base frame, metres) find

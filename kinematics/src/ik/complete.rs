@@ -94,12 +94,14 @@
 //! origin exactly on the first joint axis, where θ or θ1 is free) are likewise skipped and
 //! counted in [`CompleteSolve::singular_skipped`].
 //!
-//! # Cost (release build, this machine, 1000 random poses, wrist within ±50°)
-//! Cylindrical I and spherical: a polynomial of degree 6 / 4 and at most 8 FK checks, a few
-//! microseconds. Articulated: median ≈ 80 µs, 99th percentile ≈ 2 ms (poses whose wrist
-//! centre is near the first axis or with the elbow folded, where the θ1 arcs are wide and roots
-//! crowd), ≈ 1.5 µs per box. That is the price of the proof; [`fast_path_certificate`] tells a
-//! driver when the iterative method is already complete.
+//! # Cost (release build on the 2-core development machine, `DhRobot` interpreter, a prepared
+//! [`CompleteSolver`], 1000 random poses, wrist within ±50°)
+//! Cartesian and Cylindrical II ≈ 3 µs median; Cylindrical I ≈ 20 µs and spherical ≈ 15 µs
+//! (a polynomial of degree 6 / 4, then the FK checks and polish dominate); articulated ≈ 75 µs
+//! median, 1.5–3.5 ms at the 99th percentile (poses whose wrist centre is near the first axis
+//! or whose elbow is folded, where the θ1 arcs are wide and roots crowd), about 1.5 µs per box.
+//! That is the price of the proof; [`fast_path_certificate`] (≈ 0.2 µs, 1 µs articulated) tells
+//! a driver when the iterative method is already complete.
 //!
 //! # When the fast path suffices
 //! [`fast_path_certificate`] is a cheap sufficient condition under which the iterative method

@@ -8,9 +8,9 @@
 //! spherical with the DUJ wrist.
 //!
 //! 1000 poses per robot for the four robots where Table 1 holds (about 3 s each in a debug
-//! build). The articulated distribution runs 150 poses by default; the 1000-pose version is
-//! `articulated_duj_iterative_counts_thousand` (`#[ignore]`, about 20 s in debug: `cargo test
-//! -p kinematics --test ik_table1 -- --ignored --nocapture`).
+//! build). The articulated distribution runs 150 poses, and 1000 in
+//! `articulated_duj_iterative_counts_thousand` (about 20 s in debug, 0.4 s in release, the
+//! profile the README's test command uses; `--nocapture` prints the distribution).
 
 use kinematics::ik::iterative::{self, BranchOutcome, IterativeOptions};
 use kinematics::ik::solver::{SolveOptions, Strategy, solve_all, solve_all_with, strategy};
@@ -249,7 +249,6 @@ fn articulated_duj_iterative_counts() {
 }
 
 #[test]
-#[ignore = "1000 poses, about 20 s in debug; run with --nocapture for the distribution"]
 fn articulated_duj_iterative_counts_thousand() {
     let st = articulated_counts(1000, 15);
     println!(

@@ -34,7 +34,8 @@ impl Method {
 /// One inverse-kinematics solution, verified by forward kinematics.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Solution {
-    /// Joint vector (radians / metres), revolute angles wrapped to `[-π, π)`.
+    /// Joint vector (radians / metres), revolute angles wrapped to `[-π, π)` (or, for a joint
+    /// whose limits extend beyond ±π, to the equivalent angle inside them).
     pub joints: Vec<f64>,
     /// `|p_fk − p_target|`, metres.
     pub position_error: f64,
@@ -180,6 +181,20 @@ pub fn verify(
     for (x, joint) in q.iter_mut().zip(&model.joints) {
         if joint.kind == crate::model::JointKind::Revolute {
             *x = wrap_angle(*x);
+            // A joint whose limits reach beyond ±π: report the representative inside them.
+            if let Some(l) = joint.limits
+                && !l.contains(*x)
+                && let Some(inside) = (1..=3)
+                    .flat_map(|k| {
+                        [
+                            *x + k as f64 * std::f64::consts::TAU,
+                            *x - k as f64 * std::f64::consts::TAU,
+                        ]
+                    })
+                    .find(|y| l.contains(*y))
+            {
+                *x = inside;
+            }
         }
     }
     let t = robot.fk_unchecked(&q);

@@ -35,9 +35,12 @@ impl RobotHandle {
         }
     }
 
-    /// Whether generated code answers.
-    pub fn is_generated(&self) -> bool {
-        matches!(self, RobotHandle::Generated(_))
+    /// Which implementation answers, for human output.
+    pub fn source_label(&self) -> &'static str {
+        match self {
+            RobotHandle::Generated(_) => "generated",
+            RobotHandle::Interpreted(_) => "interpreter",
+        }
     }
 }
 
@@ -65,6 +68,24 @@ impl RobotArg {
             self.robot,
             names.join(", ")
         )
+    }
+}
+
+/// `--joints` with `--deg`, shared by the subcommands that take one configuration.
+#[derive(ClapArgs, Clone, Debug)]
+pub struct JointsArg {
+    /// Joint values q1,...,qn in declaration order (radians / metres; see --deg).
+    #[arg(long, short = 'q', allow_hyphen_values = true)]
+    pub joints: String,
+    /// Revolute joint values are in degrees (prismatic stay in metres).
+    #[arg(long)]
+    pub deg: bool,
+}
+
+impl JointsArg {
+    /// The joint vector for `robot`, radians / metres.
+    pub fn resolve(&self, robot: &dyn Kinematics) -> Result<Vec<f64>> {
+        parse_joints(&self.joints, robot, self.deg)
     }
 }
 

@@ -1,34 +1,9 @@
 //! `kin robots`, `kin fk`, `kin jacobian`: output shape, JSON contract, and every bad-input
 //! case giving a one-line error and a non-zero exit.
 
-use std::process::{Command, Output};
+mod common;
 
-use serde_json::Value;
-
-fn kin(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kin"))
-        .args(args)
-        .output()
-        .expect("run kin")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = kin(args);
-    assert!(
-        out.status.success(),
-        "kin {args:?} failed: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
-
-fn failure(args: &[&str]) -> String {
-    let out = kin(args);
-    assert!(!out.status.success(), "kin {args:?} should fail");
-    let err = String::from_utf8_lossy(&out.stderr).to_string();
-    assert!(err.starts_with("error: "), "stderr: {err}");
-    err
-}
+use common::{failure, json, kin};
 
 fn toml_path(name: &str) -> String {
     format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"))

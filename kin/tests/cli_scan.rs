@@ -1,26 +1,9 @@
 //! `kin scan` and `kin merge`: summary JSON, shards merged == one run, refinement, plots, and
 //! bad input.
 
-use std::process::{Command, Output};
+mod common;
 
-use serde_json::Value;
-
-fn kin(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_kin"))
-        .args(args)
-        .output()
-        .expect("run kin")
-}
-
-fn json(args: &[&str]) -> Value {
-    let out = kin(args);
-    assert!(
-        out.status.success(),
-        "kin {args:?}: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("valid JSON")
-}
+use common::{failure, json};
 
 const VARY: &str = "theta=0:350:10,theta5=-50:50:5,theta6=-50:50:5";
 
@@ -198,12 +181,7 @@ fn bad_scan_input() {
             "two varied joints",
         ),
     ] {
-        let out = kin(&args);
-        assert!(!out.status.success(), "{args:?} should fail");
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            err.starts_with("error: ") && err.contains(needle),
-            "{args:?}: {err}"
-        );
+        let err = failure(&args);
+        assert!(err.contains(needle), "{args:?}: {err}");
     }
 }

@@ -4,7 +4,7 @@ use anyhow::{Result, anyhow};
 use kinematics::nalgebra::DMatrix;
 use serde_json::json;
 
-use crate::input::{RobotArg, parse_joints};
+use crate::input::{JointsArg, RobotArg};
 use crate::output::{pose_json, print_json, print_matrix};
 
 /// Arguments of `kin fk`.
@@ -12,12 +12,8 @@ use crate::output::{pose_json, print_json, print_matrix};
 pub struct Args {
     #[command(flatten)]
     pub robot: RobotArg,
-    /// Joint values q1,...,qn in declaration order (radians / metres; see --deg).
-    #[arg(long, short = 'q', allow_hyphen_values = true)]
-    pub joints: String,
-    /// Revolute joint values are in degrees (prismatic stay in metres).
-    #[arg(long)]
-    pub deg: bool,
+    #[command(flatten)]
+    pub joints: JointsArg,
     /// JSON output: {"robot", "joints" (radians/metres), "pose" (4x4 rows)}.
     #[arg(long)]
     pub json: bool,
@@ -27,17 +23,17 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<()> {
     let handle = args.robot.resolve()?;
     let robot = handle.get();
-    let q = parse_joints(&args.joints, robot, args.deg)?;
+    let q = args.joints.resolve(robot)?;
     let t = robot.fk(&q).map_err(|e| anyhow!("{e}"))?;
     if args.json {
         print_json(&json!({"robot": robot.name(), "joints": q, "pose": pose_json(&t)}));
     } else {
-        let source = if handle.is_generated() {
-            "generated"
-        } else {
-            "interpreter"
-        };
-        println!("robot {} ({source}), joints {:?}", robot.name(), q);
+        println!(
+            "robot {} ({}), joints {:?}",
+            robot.name(),
+            handle.source_label(),
+            q
+        );
         println!("pose T_base_last (metres):");
         print_matrix(&DMatrix::from_iterator(4, 4, t.iter().copied()), "  ");
     }

@@ -4,7 +4,7 @@ use anyhow::{Result, anyhow};
 use kinematics::nalgebra::DMatrix;
 use serde_json::json;
 
-use crate::input::{RobotArg, parse_joints};
+use crate::input::{JointsArg, RobotArg};
 use crate::output::{matrix_json, number_or_null, print_json, print_matrix};
 
 /// Arguments of `kin jacobian`.
@@ -12,12 +12,8 @@ use crate::output::{matrix_json, number_or_null, print_json, print_matrix};
 pub struct Args {
     #[command(flatten)]
     pub robot: RobotArg,
-    /// Joint values q1,...,qn in declaration order (radians / metres; see --deg).
-    #[arg(long, short = 'q', allow_hyphen_values = true)]
-    pub joints: String,
-    /// Revolute joint values are in degrees (prismatic stay in metres).
-    #[arg(long)]
-    pub deg: bool,
+    #[command(flatten)]
+    pub joints: JointsArg,
     /// JSON output: {"robot", "joints", "jacobian" (6 rows of n), "det" (number or null)}.
     #[arg(long)]
     pub json: bool,
@@ -27,7 +23,7 @@ pub struct Args {
 pub fn run(args: &Args) -> Result<()> {
     let handle = args.robot.resolve()?;
     let robot = handle.get();
-    let q = parse_joints(&args.joints, robot, args.deg)?;
+    let q = args.joints.resolve(robot)?;
     let j = robot.jacobian(&q).map_err(|e| anyhow!("{e}"))?;
     let j = DMatrix::from_column_slice(6, q.len(), j.as_slice());
     let det = robot.det(&q).ok();
@@ -39,12 +35,12 @@ pub fn run(args: &Args) -> Result<()> {
             "det": number_or_null(det),
         }));
     } else {
-        let source = if handle.is_generated() {
-            "generated"
-        } else {
-            "interpreter"
-        };
-        println!("robot {} ({source}), joints {:?}", robot.name(), q);
+        println!(
+            "robot {} ({}), joints {:?}",
+            robot.name(),
+            handle.source_label(),
+            q
+        );
         println!("Jacobian (rows vx vy vz [m/s per unit rate], wx wy wz [rad/s]; base frame):");
         print_matrix(&j, "  ");
         match det {

@@ -40,7 +40,8 @@ impl DhRobot {
     }
 }
 
-fn fixed(t: &FixedTransform) -> Matrix4<f64> {
+/// A fixed `[base]`/`[tool]` transform as a homogeneous matrix.
+pub fn fixed_matrix(t: &FixedTransform) -> Matrix4<f64> {
     let r = &t.rotation;
     let p = &t.translation;
     Matrix4::new(
@@ -117,7 +118,10 @@ pub fn row_transform(convention: Convention, row: &DhRow, q: &[f64]) -> Matrix4<
 }
 
 fn base(model: &RobotModel) -> Matrix4<f64> {
-    model.base.as_ref().map_or_else(Matrix4::identity, fixed)
+    model
+        .base
+        .as_ref()
+        .map_or_else(Matrix4::identity, fixed_matrix)
 }
 
 /// Every frame in the base frame: frame 0 (the base transform), the frame after each row, and
@@ -131,7 +135,7 @@ pub fn chain_frames(model: &RobotModel, q: &[f64]) -> Vec<Matrix4<f64>> {
         frames.push(t);
     }
     if let Some(tool) = &model.tool {
-        frames.push(t * fixed(tool));
+        frames.push(t * fixed_matrix(tool));
     }
     frames
 }
@@ -211,7 +215,7 @@ pub fn partial_chains(model: &RobotModel, q: &[f64]) -> Option<(Matrix4<f64>, Ma
         wrist *= row_transform(model.convention, row, q);
     }
     if let Some(tool) = &model.tool {
-        wrist *= fixed(tool);
+        wrist *= fixed_matrix(tool);
     }
     Some((arm, wrist))
 }
@@ -228,7 +232,7 @@ impl Kinematics for DhRobot {
             t *= row_transform(self.model.convention, row, q);
         }
         if let Some(tool) = &self.model.tool {
-            t *= fixed(tool);
+            t *= fixed_matrix(tool);
         }
         t
     }

@@ -12,34 +12,18 @@ use nalgebra::{Matrix3, Matrix4, Vector3};
 
 use crate::ik::arm::ArmGeometry;
 use crate::ik::structure::ik_structure;
+use crate::ik::types::inverse_rigid;
 use crate::ik::types::{IkError, Method, Solution, rotation, translation, validate_pose, verify};
 use crate::ik::wrist::{
     DUJ_SINGULAR_C5C6, OffsetClass, WristGeometry, duj_c5c6, duj_inverse, duj_offset,
 };
-use crate::model::{FixedTransform, WholeSolver};
+use crate::interpreter::fixed_matrix;
+use crate::model::WholeSolver;
 use crate::robot::Kinematics;
 
 /// A closed-form solution is returned only if forward kinematics closes to this, metres and
 /// radians.
 pub const ACCEPT_TOLERANCE: f64 = 1e-9;
-
-fn fixed(t: &FixedTransform) -> Matrix4<f64> {
-    let r = &t.rotation;
-    let p = &t.translation;
-    Matrix4::new(
-        r[0][0], r[0][1], r[0][2], p[0], r[1][0], r[1][1], r[1][2], p[1], r[2][0], r[2][1],
-        r[2][2], p[2], 0.0, 0.0, 0.0, 1.0,
-    )
-}
-
-fn inverse_rigid(t: &Matrix4<f64>) -> Matrix4<f64> {
-    let r = rotation(t).transpose();
-    let p = -(r * translation(t));
-    let mut out = Matrix4::identity();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-    out.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
-    out
-}
 
 /// Verifies `q` and appends it to `out` if it closes to [`ACCEPT_TOLERANCE`].
 fn push_verified(
@@ -97,7 +81,7 @@ pub fn cartesian_duj(
         .forearm_unchecked(&q)
         .ok_or_else(|| IkError::Unsupported("no forearm chain".into()))?;
     let r_f = rotation(&t_f);
-    let tool_inv = model.tool.as_ref().map(|t| inverse_rigid(&fixed(t)));
+    let tool_inv = model.tool.as_ref().map(|t| inverse_rigid(&fixed_matrix(t)));
     let t_h = match &tool_inv {
         Some(ti) => pose * ti,
         None => *pose,
@@ -145,13 +129,13 @@ pub fn cylindrical2_duj(
     let wrist = WristGeometry::from_robot(robot)?;
     let (l, _) = duj_parts(robot, &wrist)?;
     let model = robot.model();
-    let base = model.base.as_ref().map(fixed);
+    let base = model.base.as_ref().map(fixed_matrix);
     let mut t0 = match &base {
         Some(b) => inverse_rigid(b) * pose,
         None => *pose,
     };
     if let Some(t) = &model.tool {
-        t0 *= inverse_rigid(&fixed(t));
+        t0 *= inverse_rigid(&fixed_matrix(t));
     }
     let r = rotation(&t0);
     let p = translation(&t0);

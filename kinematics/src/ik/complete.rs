@@ -118,9 +118,11 @@ use nalgebra::{Matrix2, Matrix4, Vector2, Vector3};
 use crate::ik::closed_form;
 use crate::ik::numeric::{self, NumericOptions, insert_distinct};
 use crate::ik::structure::{ArmLengths, IkStructure, WristStructure, ik_structure};
+use crate::ik::types::inverse_rigid;
 use crate::ik::types::{IkError, Method, Solution, rotation, translation, validate_pose, verify};
 use crate::ik::wrist::{OffsetClass, WristGeometry};
-use crate::model::{ArmSolver, FixedTransform, JointKind};
+use crate::interpreter::fixed_matrix;
+use crate::model::{ArmSolver, JointKind};
 use crate::robot::Kinematics;
 
 /// A solution is returned only if forward kinematics closes to this, metres and radians.
@@ -606,24 +608,6 @@ fn real_roots(p: &[f64], lo: f64, hi: f64) -> Vec<f64> {
 // Robot set-up.
 // ---------------------------------------------------------------------------------------
 
-fn fixed(t: &FixedTransform) -> Matrix4<f64> {
-    let r = &t.rotation;
-    let p = &t.translation;
-    Matrix4::new(
-        r[0][0], r[0][1], r[0][2], p[0], r[1][0], r[1][1], r[1][2], p[1], r[2][0], r[2][1],
-        r[2][2], p[2], 0.0, 0.0, 0.0, 1.0,
-    )
-}
-
-fn inverse_rigid(t: &Matrix4<f64>) -> Matrix4<f64> {
-    let r = rotation(t).transpose();
-    let p = -(r * translation(t));
-    let mut out = Matrix4::identity();
-    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
-    out.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
-    out
-}
-
 /// The forearm z axis and origin in frame 0 for reference-table variables `x` (see the module
 /// docs); `None` for arms the reduction does not cover (PUMA).
 fn forearm_reference(
@@ -732,8 +716,8 @@ impl<'a> CompleteSolver<'a> {
             structure,
             wrist,
             l,
-            base_inv: model.base.as_ref().map(|b| inverse_rigid(&fixed(b))),
-            tool_inv: model.tool.as_ref().map(|t| inverse_rigid(&fixed(t))),
+            base_inv: model.base.as_ref().map(|b| inverse_rigid(&fixed_matrix(b))),
+            tool_inv: model.tool.as_ref().map(|t| inverse_rigid(&fixed_matrix(t))),
         };
         if l != 0.0 {
             solver.check_forearm()?;

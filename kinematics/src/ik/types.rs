@@ -144,6 +144,16 @@ pub fn translation(t: &Matrix4<f64>) -> Vector3<f64> {
     Vector3::new(t[(0, 3)], t[(1, 3)], t[(2, 3)])
 }
 
+/// The inverse of a rigid transform: `[Rᵀ, −Rᵀp]`.
+pub fn inverse_rigid(t: &Matrix4<f64>) -> Matrix4<f64> {
+    let r = rotation(t).transpose();
+    let p = -(r * translation(t));
+    let mut out = Matrix4::identity();
+    out.fixed_view_mut::<3, 3>(0, 0).copy_from(&r);
+    out.fixed_view_mut::<3, 1>(0, 3).copy_from(&p);
+    out
+}
+
 /// Rotation angle of `a`ᵀ`b`, radians, accurate for small angles.
 pub fn rotation_angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
     let m = a.transpose() * b;

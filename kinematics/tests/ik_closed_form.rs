@@ -4,6 +4,9 @@
 //! few poses, against the independent many-start numeric solver; `[base]`/`[tool]` transforms;
 //! degenerate and bad input.
 
+mod common;
+
+use common::{max_diff, random_q, robot};
 use kinematics::ik::closed_form::{self, cartesian_duj, cylindrical2_duj, decoupled};
 use kinematics::ik::iterative::{self, BranchOutcome, IterativeOptions};
 use kinematics::ik::numeric::{NumericOptions, many_start};
@@ -11,43 +14,11 @@ use kinematics::ik::solver::{Strategy, solve_all, solve_nearest, strategy};
 use kinematics::ik::{
     IkError, Method, Solution, rotation, rotation_angle_between, translation, wrap_angle,
 };
-use kinematics::model::{FixedTransform, JointKind};
+use kinematics::model::FixedTransform;
 use kinematics::nalgebra::{Matrix4, Vector3};
 use kinematics::{DhRobot, Kinematics};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
-
-fn robot(name: &str) -> DhRobot {
-    let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn random_q(robot: &DhRobot, rng: &mut StdRng, wrist_limit_deg: f64) -> Vec<f64> {
-    let pi = std::f64::consts::PI;
-    let lim = wrist_limit_deg.to_radians();
-    robot
-        .model()
-        .joints
-        .iter()
-        .map(|j| match (j.kind, j.name.as_str()) {
-            (JointKind::Prismatic, "r") => rng.random_range(0.2..1.5),
-            (JointKind::Prismatic, _) => rng.random_range(-1.0..1.0),
-            (JointKind::Revolute, "theta5" | "theta6") => rng.random_range(-lim..lim),
-            (JointKind::Revolute, _) => rng.random_range(-pi..pi),
-        })
-        .collect()
-}
-
-fn max_diff(robot: &dyn Kinematics, a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .zip(&robot.model().joints)
-        .map(|((x, y), j)| match j.kind {
-            JointKind::Revolute => wrap_angle(x - y).abs(),
-            JointKind::Prismatic => (x - y).abs(),
-        })
-        .fold(0.0, f64::max)
-}
 
 fn closes(robot: &dyn Kinematics, pose: &Matrix4<f64>, s: &Solution) -> bool {
     let t = robot.fk(&s.joints).unwrap();

@@ -12,37 +12,19 @@
 //! the same checks on 1000 poses (`cargo test --release -p kinematics --test ik_complete --
 //! --ignored --nocapture`).
 
+mod common;
+
 use std::collections::BTreeMap;
+
+use common::{DUJ_ROBOTS, PAPER_ROBOTS, reference, robot, uniform_q};
 use std::f64::consts::PI;
 
 use kinematics::ik::complete::{self, BranchStatus, Reduction};
 use kinematics::ik::iterative::{self, IterativeOptions};
 use kinematics::ik::numeric::{self, NumericOptions, SplitMix64};
 use kinematics::ik::{IkError, Method, Solution, closed_form};
-use kinematics::model::JointKind;
 use kinematics::nalgebra::Matrix4;
 use kinematics::{DhRobot, Kinematics};
-
-fn robot(name: &str) -> DhRobot {
-    let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn reference() -> serde_json::Value {
-    let path = format!(
-        "{}/../tests/data/paper-robots.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-const PAPER_ROBOTS: [(&str, &str); 5] = [
-    ("cartesian", "cartesian-duj"),
-    ("cyl1", "cylindrical1-duj"),
-    ("cyl2", "cylindrical2-duj"),
-    ("spherical", "spherical-duj"),
-    ("articulated", "articulated-duj"),
-];
 
 const WRIST_50: f64 = 50.0 * PI / 180.0;
 
@@ -473,15 +455,7 @@ fn zero_offset_and_spherical_wrists_use_the_complete_closed_form() {
         let r = robot(name);
         let mut rng = SplitMix64::new(606);
         for _ in 0..5 {
-            let q: Vec<f64> = r
-                .model()
-                .joints
-                .iter()
-                .map(|j| match j.kind {
-                    JointKind::Prismatic => rng.uniform(0.2, 1.0),
-                    JointKind::Revolute => rng.uniform(-1.2, 1.2),
-                })
-                .collect();
+            let q = uniform_q(&r, &mut rng, (0.2, 1.0), (-1.2, 1.2));
             let t = r.fk(&q).unwrap();
             let res = complete::solve_all_detailed(&r, &t).unwrap();
             assert_eq!(res.reduction, Reduction::Decoupled);
@@ -660,13 +634,7 @@ fn articulated_count_distribution_1000_poses() {
 #[test]
 #[ignore]
 fn complete_solver_timings() {
-    for name in [
-        "cartesian-duj",
-        "cylindrical1-duj",
-        "cylindrical2-duj",
-        "spherical-duj",
-        "articulated-duj",
-    ] {
+    for name in DUJ_ROBOTS {
         let r = robot(name);
         let prepared = complete::CompleteSolver::new(&r).unwrap();
         let mut rng = SplitMix64::new(1001);

@@ -7,37 +7,18 @@
 //! is ≤ 0.1 (ERRATA: 0.02–0.04); the orientation error stays at round-off in every iteration.
 //! Distributions are printed (`--nocapture`).
 
+mod common;
+
+use common::{DUJ_ROBOTS, random_q, robot};
+use kinematics::Kinematics;
 use kinematics::ik::iterative::{BranchOutcome, BranchTrace, IterativeOptions, iterate};
 use kinematics::ik::solver::{converge, solve_all};
 use kinematics::ik::wrist::OffsetClass;
 use kinematics::ik::{rotation, rotation_angle_between, translation};
-use kinematics::model::JointKind;
-use kinematics::{DhRobot, Kinematics};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
 const L: f64 = 0.041;
-
-fn robot(name: &str) -> DhRobot {
-    let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-}
-
-fn random_q(robot: &DhRobot, rng: &mut StdRng) -> Vec<f64> {
-    let pi = std::f64::consts::PI;
-    let lim = 50f64.to_radians();
-    robot
-        .model()
-        .joints
-        .iter()
-        .map(|j| match (j.kind, j.name.as_str()) {
-            (JointKind::Prismatic, "r") => rng.random_range(0.2..1.5),
-            (JointKind::Prismatic, _) => rng.random_range(-1.0..1.0),
-            (JointKind::Revolute, "theta5" | "theta6") => rng.random_range(-lim..lim),
-            (JointKind::Revolute, _) => rng.random_range(-pi..pi),
-        })
-        .collect()
-}
 
 fn quantile(v: &mut [f64], q: f64) -> f64 {
     v.sort_by(f64::total_cmp);
@@ -60,17 +41,9 @@ fn iterations_to(t: &BranchTrace, level: f64) -> Option<usize> {
     t.cpe.iter().position(|&c| c < level).map(|k| k + 1)
 }
 
-const ROBOTS: [&str; 5] = [
-    "cartesian-duj",
-    "cylindrical1-duj",
-    "cylindrical2-duj",
-    "spherical-duj",
-    "articulated-duj",
-];
-
 #[test]
 fn first_iteration_cpe_is_l_and_median_ratio_below_a_tenth() {
-    for (k, name) in ROBOTS.iter().enumerate() {
+    for (k, name) in DUJ_ROBOTS.iter().enumerate() {
         let robot = robot(name);
         let mut rng = StdRng::seed_from_u64(40 + k as u64);
         let mut all_ratios = Vec::new();
@@ -79,7 +52,7 @@ fn first_iteration_cpe_is_l_and_median_ratio_below_a_tenth() {
         let (mut runs, mut converged) = (0, 0);
         let mut worst_orientation: f64 = 0.0;
         for _ in 0..100 {
-            let q = random_q(&robot, &mut rng);
+            let q = random_q(&robot, &mut rng, 50.0);
             let pose = robot.fk(&q).unwrap();
             for t in converge(&robot, &pose).unwrap() {
                 runs += 1;
@@ -193,7 +166,7 @@ fn newton_tail_savings() {
         let (mut a, mut b) = (Vec::new(), Vec::new());
         let (mut ta, mut tb) = (std::time::Duration::ZERO, std::time::Duration::ZERO);
         for _ in 0..100 {
-            let q = random_q(&robot, &mut rng);
+            let q = random_q(&robot, &mut rng, 50.0);
             let pose = robot.fk(&q).unwrap();
             let t0 = std::time::Instant::now();
             let ra = iterate(&robot, &pose, &pure).unwrap();

@@ -7,21 +7,19 @@
 //! the UR5e (a 6R arm with three parallel axes) likewise has 8 (Hawkins, "Analytic inverse
 //! kinematics for the Universal Robots UR-5/UR-10 arms", 2013).
 
+mod common;
+
 use std::f64::consts::PI;
+
+use common::{DUJ_ROBOTS, robot, uniform_q};
 
 use kinematics::ik::numeric::{self, NumericOptions, SplitMix64};
 use kinematics::ik::{IkError, Method};
 use kinematics::nalgebra::Matrix4;
 use kinematics::{DhRobot, Kinematics, KinematicsError};
 
-fn robot(name: &str) -> DhRobot {
-    let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-}
-
 fn robot_text(name: &str) -> String {
-    let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    std::fs::read_to_string(path).unwrap()
+    std::fs::read_to_string(common::robot_path(name)).unwrap()
 }
 
 fn random_q(rng: &mut SplitMix64, n: usize) -> Vec<f64> {
@@ -435,25 +433,11 @@ fn bad_input_is_a_typed_error() {
 fn solves_the_paper_robots() {
     // Every DUJ manipulator, from seeds 0.2 rad / 0.05 m away.
     let opts = NumericOptions::default();
-    for name in [
-        "cartesian-duj",
-        "cylindrical1-duj",
-        "cylindrical2-duj",
-        "spherical-duj",
-        "articulated-duj",
-    ] {
+    for name in DUJ_ROBOTS {
         let r = robot(name);
         let mut rng = SplitMix64::new(51);
         for _ in 0..8 {
-            let q: Vec<f64> = r
-                .model()
-                .joints
-                .iter()
-                .map(|j| match j.kind {
-                    kinematics::model::JointKind::Prismatic => rng.uniform(0.3, 1.0),
-                    kinematics::model::JointKind::Revolute => rng.uniform(-0.8, 0.8),
-                })
-                .collect();
+            let q = uniform_q(&r, &mut rng, (0.3, 1.0), (-0.8, 0.8));
             let t = r.fk(&q).unwrap();
             let seed: Vec<f64> = q.iter().map(|x| x + rng.uniform(-0.05, 0.05)).collect();
             let s = numeric::solve(&r, &t, &seed, &opts).unwrap_or_else(|e| panic!("{name}: {e}"));

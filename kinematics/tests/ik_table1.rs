@@ -12,48 +12,16 @@
 //! `articulated_duj_iterative_counts_thousand` (about 20 s in debug, 0.4 s in release, the
 //! profile the README's test command uses; `--nocapture` prints the distribution).
 
+mod common;
+
+use common::{max_diff, random_q, reference, robot};
 use kinematics::ik::iterative::{self, BranchOutcome, IterativeOptions};
 use kinematics::ik::solver::{SolveOptions, Strategy, solve_all, solve_all_with, strategy};
-use kinematics::ik::{Method, Solution, rotation, rotation_angle_between, translation, wrap_angle};
-use kinematics::model::JointKind;
+use kinematics::ik::{Method, Solution, rotation, rotation_angle_between, translation};
 use kinematics::nalgebra::Matrix4;
 use kinematics::{DhRobot, Kinematics};
+use rand::SeedableRng;
 use rand::rngs::StdRng;
-use rand::{Rng, SeedableRng};
-
-fn robot(name: &str) -> DhRobot {
-    let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-}
-
-/// A random Table-1 configuration: arm joints uniform (prismatic `r` in [0.2, 1.5] m, other
-/// prismatic joints in [-1, 1] m), θ4 uniform, θ5 and θ6 within ±50°.
-fn random_q(robot: &DhRobot, rng: &mut StdRng) -> Vec<f64> {
-    let pi = std::f64::consts::PI;
-    let lim = 50f64.to_radians();
-    robot
-        .model()
-        .joints
-        .iter()
-        .map(|j| match (j.kind, j.name.as_str()) {
-            (JointKind::Prismatic, "r") => rng.random_range(0.2..1.5),
-            (JointKind::Prismatic, _) => rng.random_range(-1.0..1.0),
-            (JointKind::Revolute, "theta5" | "theta6") => rng.random_range(-lim..lim),
-            (JointKind::Revolute, _) => rng.random_range(-pi..pi),
-        })
-        .collect()
-}
-
-fn max_diff(robot: &DhRobot, a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .zip(&robot.model().joints)
-        .map(|((x, y), j)| match j.kind {
-            JointKind::Revolute => wrap_angle(x - y).abs(),
-            JointKind::Prismatic => (x - y).abs(),
-        })
-        .fold(0.0, f64::max)
-}
 
 /// FK closure through the interpreter, independent of the solution's own error fields.
 fn assert_closes(robot: &DhRobot, pose: &Matrix4<f64>, s: &Solution) {
@@ -86,7 +54,7 @@ fn table1(name: &str, expected: usize, poses: usize, seed: u64) {
     let robot = robot(name);
     let mut rng = StdRng::seed_from_u64(seed);
     for _ in 0..poses {
-        let q = random_q(&robot, &mut rng);
+        let q = random_q(&robot, &mut rng, 50.0);
         let pose = robot.fk(&q).unwrap();
         let sols = solve_all(&robot, &pose).unwrap_or_else(|e| panic!("{name} {q:?}: {e}"));
         assert_eq!(sols.len(), expected, "{name}: {q:?} gave {:#?}", sols);
@@ -179,7 +147,7 @@ fn articulated_counts(poses: usize, seed: u64) -> ArticulatedStats {
         numeric_used: 0,
     };
     for _ in 0..poses {
-        let q = random_q(&robot, &mut rng);
+        let q = random_q(&robot, &mut rng, 50.0);
         let pose = robot.fk(&q).unwrap();
         let all = solve_all(&robot, &pose).unwrap_or_else(|e| panic!("{q:?}: {e}"));
         let sols = solve_all_with(&robot, &pose, &paper).unwrap_or_else(|e| panic!("{q:?}: {e}"));
@@ -260,14 +228,6 @@ fn articulated_duj_iterative_counts_thousand() {
         st.numeric_used
     );
     assert!(st.iterative_found_generating >= 900);
-}
-
-fn reference() -> serde_json::Value {
-    let path = format!(
-        "{}/../tests/data/paper-robots.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
 fn floats(v: &serde_json::Value) -> Vec<f64> {

@@ -1,12 +1,10 @@
 //! The interpreter against independently computed data: `../shared/reference/paper-robots.json`
 //! (FK, Jacobian, det of the five paper manipulators) and Craig's PUMA 560 home pose.
 
-use kinematics::{DhRobot, Kinematics};
+mod common;
 
-fn robot(name: &str) -> DhRobot {
-    let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-}
+use common::{PAPER_ROBOTS, reference, robot};
+use kinematics::Kinematics;
 
 #[test]
 fn puma_home_pose_matches_craig() {
@@ -25,23 +23,6 @@ fn puma_home_pose_matches_craig() {
         }
     }
 }
-
-fn reference() -> serde_json::Value {
-    let path = format!(
-        "{}/../tests/data/paper-robots.json",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap()
-}
-
-/// Reference name -> our robot name.
-pub const PAPER_ROBOTS: [(&str, &str); 5] = [
-    ("cartesian", "cartesian-duj"),
-    ("cyl1", "cylindrical1-duj"),
-    ("cyl2", "cylindrical2-duj"),
-    ("spherical", "spherical-duj"),
-    ("articulated", "articulated-duj"),
-];
 
 fn f(v: &serde_json::Value) -> f64 {
     v.as_f64().unwrap()

@@ -7,7 +7,11 @@
 //! Jacobian. Robots are read from `robots/toml/`; joint roles (θ5, θ6, r, φ) come from each
 //! model's `[ik]` section, not from hard-coded indices, where the test is about a condition.
 
+mod common;
+
 use std::sync::atomic::AtomicBool;
+
+use common::robot;
 
 use kinematics::model::{ArmSolver, RobotModel, WristSolver};
 use kinematics::nalgebra::{DVector, Matrix4};
@@ -16,11 +20,6 @@ use kinematics::singularity::{
     Shard, bisect_sign_change, classify, known_conditions, minimize_sigma_min, refine_scan, scan,
 };
 use kinematics::{DhRobot, Kinematics};
-
-fn robot(name: &str) -> DhRobot {
-    let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-    DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-}
 
 fn run(r: &dyn Kinematics, g: &Grid, opts: &ScanOptions) -> ScanResult {
     scan(r, g, opts, &|_| {}, &AtomicBool::new(false)).unwrap_or_else(|e| panic!("{e}"))
@@ -86,12 +85,11 @@ fn grid_min(g: &Grid, f: impl Fn(&[f64]) -> f64) -> f64 {
 
 // ---- a second determinant implementation: our own LU of the interpreter's Jacobian ----
 
-/// The interpreter with `det_unchecked` replaced by Gaussian elimination with partial pivoting
-/// on `jacobian_unchecked` (independent of nalgebra's LU). Stands in for the generated robots
-/// in the implementation-agreement test.
-struct LuRobot(DhRobot);
+/// The interpreter with `det_unchecked` replaced by `det` (called with the interpreter and the
+/// joint vector); every other method is the interpreter's.
+struct WithDet<F>(DhRobot, F);
 
-impl Kinematics for LuRobot {
+impl<F: Fn(&DhRobot, &[f64]) -> f64 + Send + Sync> Kinematics for WithDet<F> {
     fn model(&self) -> &RobotModel {
         self.0.model()
     }
@@ -102,32 +100,7 @@ impl Kinematics for LuRobot {
         self.0.jacobian_unchecked(q, out)
     }
     fn det_unchecked(&self, q: &[f64]) -> f64 {
-        let mut a = [0.0; 36];
-        self.0.jacobian_unchecked(q, &mut a);
-        let at = |r: usize, c: usize| c * 6 + r;
-        let mut det = 1.0;
-        for k in 0..6 {
-            let p = (k..6)
-                .max_by(|&x, &y| a[at(x, k)].abs().total_cmp(&a[at(y, k)].abs()))
-                .unwrap();
-            if a[at(p, k)] == 0.0 {
-                return 0.0;
-            }
-            if p != k {
-                for c in 0..6 {
-                    a.swap(at(p, c), at(k, c));
-                }
-                det = -det;
-            }
-            det *= a[at(k, k)];
-            for r in k + 1..6 {
-                let f = a[at(r, k)] / a[at(k, k)];
-                for c in k..6 {
-                    a[at(r, c)] -= f * a[at(k, c)];
-                }
-            }
-        }
-        det
+        (self.1)(&self.0, q)
     }
     fn forearm_unchecked(&self, q: &[f64]) -> Option<Matrix4<f64>> {
         self.0.forearm_unchecked(q)
@@ -135,6 +108,38 @@ impl Kinematics for LuRobot {
     fn wrist_unchecked(&self, q: &[f64]) -> Option<Matrix4<f64>> {
         self.0.wrist_unchecked(q)
     }
+}
+
+/// Gaussian elimination with partial pivoting on the interpreter's `jacobian_unchecked`
+/// (independent of nalgebra's LU): as `WithDet(robot, lu_det)`, stands in for the generated
+/// robots in the implementation-agreement test.
+fn lu_det(robot: &DhRobot, q: &[f64]) -> f64 {
+    let mut a = [0.0; 36];
+    robot.jacobian_unchecked(q, &mut a);
+    let at = |r: usize, c: usize| c * 6 + r;
+    let mut det = 1.0;
+    for k in 0..6 {
+        let p = (k..6)
+            .max_by(|&x, &y| a[at(x, k)].abs().total_cmp(&a[at(y, k)].abs()))
+            .unwrap();
+        if a[at(p, k)] == 0.0 {
+            return 0.0;
+        }
+        if p != k {
+            for c in 0..6 {
+                a.swap(at(p, c), at(k, c));
+            }
+            det = -det;
+        }
+        det *= a[at(k, k)];
+        for r in k + 1..6 {
+            let f = a[at(r, k)] / a[at(k, k)];
+            for c in k..6 {
+                a[at(r, c)] -= f * a[at(k, c)];
+            }
+        }
+    }
+    det
 }
 
 /// |J v| with the checked Jacobian, computed here (not by the refiner).
@@ -223,7 +228,7 @@ fn errata_closed_form_determinants_at_random_configurations() {
 #[test]
 fn scans_agree_between_two_determinant_implementations() {
     let interp = robot("spherical-duj");
-    let lu = LuRobot(robot("spherical-duj"));
+    let lu = WithDet(robot("spherical-duj"), lu_det);
     // φ steps of 6° from −99° cross both poles without landing on ±90° (where det is rounding
     // noise of either sign).
     let g = Grid::parse(
@@ -607,30 +612,11 @@ fn known_conditions_follow_the_arm_and_wrist_types() {
     assert!(c.known.contains(&Condition::WristAligned), "{c:?}");
 }
 
-/// Cylindrical II with the ERRATA's closed-form determinant as `det_unchecked` (a few tens of
-/// nanoseconds, like generated code): isolates the scan's own per-point overhead in the timing
-/// test below. Everything else is the interpreter's.
-struct ClosedFormCyl2(DhRobot);
-
-impl Kinematics for ClosedFormCyl2 {
-    fn model(&self) -> &RobotModel {
-        self.0.model()
-    }
-    fn fk_unchecked(&self, q: &[f64]) -> Matrix4<f64> {
-        self.0.fk_unchecked(q)
-    }
-    fn jacobian_unchecked(&self, q: &[f64], out: &mut [f64]) {
-        self.0.jacobian_unchecked(q, out)
-    }
-    fn det_unchecked(&self, q: &[f64]) -> f64 {
-        det_cyl2(q)
-    }
-    fn forearm_unchecked(&self, q: &[f64]) -> Option<Matrix4<f64>> {
-        self.0.forearm_unchecked(q)
-    }
-    fn wrist_unchecked(&self, q: &[f64]) -> Option<Matrix4<f64>> {
-        self.0.wrist_unchecked(q)
-    }
+/// The ERRATA's Cylindrical II closed-form determinant as a `WithDet` determinant (a few tens
+/// of nanoseconds, like generated code): isolates the scan's own per-point overhead in the
+/// timing test below.
+fn closed_form_cyl2_det(_: &DhRobot, q: &[f64]) -> f64 {
+    det_cyl2(q)
 }
 
 /// Timing of the paper's cylindrical grid (360 × 101 × 101 ≈ 3.7 M determinants) with the
@@ -670,7 +656,7 @@ fn timing_paper_cylindrical_grid_interpreter() {
         let dt1 = t.elapsed().as_secs_f64();
         println!("  plain serial loop of det_unchecked: {dt1:.3} s (checksum {acc:.3})");
     }
-    let fast = ClosedFormCyl2(robot("cylindrical2-duj"));
+    let fast = WithDet(robot("cylindrical2-duj"), closed_form_cyl2_det);
     let g = Grid::parse(
         fast.model(),
         "theta=0:359:1,theta5=-50:50:1,theta6=-50:50:1",

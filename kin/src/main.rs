@@ -9,6 +9,7 @@
 mod cmd;
 mod input;
 mod output;
+mod paper;
 mod plot;
 
 use std::process::ExitCode;
@@ -39,6 +40,8 @@ enum Command {
     Scan(cmd::scan::Args),
     /// Merge shard results of `kin scan --shard k/n --out FILE` exactly.
     Merge(cmd::scan::MergeArgs),
+    /// Reproduce the paper end to end on the built-in robots and write a markdown report with plots.
+    Paper(cmd::paper::Args),
 }
 
 /// Exits quietly (status 141, as a shell does for SIGPIPE) when stdout is a closed pipe, as in
@@ -70,6 +73,7 @@ fn main() -> ExitCode {
         Command::Converge(args) => cmd::converge::run(&args),
         Command::Scan(args) => cmd::scan::run(&args),
         Command::Merge(args) => cmd::scan::merge(&args),
+        Command::Paper(args) => cmd::paper::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

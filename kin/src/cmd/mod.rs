@@ -4,5 +4,6 @@ pub mod converge;
 pub mod fk;
 pub mod ik;
 pub mod jacobian;
+pub mod paper;
 pub mod robots;
 pub mod scan;

@@ -286,6 +286,7 @@ impl Figure for ConvergenceData {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_support::{Expected, assert_writes_svg_and_png, sample_dir};
     use super::*;
 
     /// CPE sequences like the paper's Fig. 4: L after the first iteration, then roughly a
@@ -308,13 +309,6 @@ mod tests {
         }
     }
 
-    fn png_size(bytes: &[u8]) -> (u32, u32) {
-        let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
-        let reader = decoder.read_info().expect("valid PNG");
-        let info = reader.info();
-        (info.width, info.height)
-    }
-
     #[test]
     fn log_mm_clamps_zero_and_negative() {
         assert_eq!(log_mm(0.041).map(|p| p.1), Some(false));
@@ -328,24 +322,23 @@ mod tests {
     fn writes_svg_and_png() {
         let dir = tempfile::tempdir().unwrap();
         let data = fig4();
-        let svg = dir.path().join("fig4.svg");
-        convergence(&svg, &data).unwrap();
-        let s = std::fs::read_to_string(&svg).unwrap();
-        assert!(s.len() > 5_000, "{} bytes", s.len());
-        for label in [
-            "CPE (mm), log scale",
-            "iteration N",
-            "spherical",
-            "offset L = 41 mm",
-            "tolerance ε = 10⁻⁶ mm",
-        ] {
-            assert!(s.contains(label), "SVG lacks `{label}`");
-        }
-        let png = dir.path().join("fig4.png");
-        convergence(&png, &data).unwrap();
-        let bytes = std::fs::read(&png).unwrap();
-        assert!(bytes.len() > 10_000, "{} bytes", bytes.len());
-        assert_eq!(png_size(&bytes), (WIDTH, HEIGHT));
+        assert_writes_svg_and_png(
+            dir.path(),
+            "fig4",
+            |path| convergence(path, &data),
+            &Expected {
+                svg_min_bytes: 5_000,
+                svg_labels: &[
+                    "CPE (mm), log scale",
+                    "iteration N",
+                    "spherical",
+                    "offset L = 41 mm",
+                    "tolerance ε = 10⁻⁶ mm",
+                ],
+                png_min_bytes: 10_000,
+                png_size: (WIDTH, HEIGHT),
+            },
+        );
     }
 
     #[test]
@@ -394,10 +387,7 @@ mod tests {
     /// Renders the sample plots for visual inspection (into `$KIN_PLOT_SAMPLES` if set).
     #[test]
     fn sample_convergence() {
-        let keep = std::env::var_os("KIN_PLOT_SAMPLES");
-        let tmp = tempfile::tempdir().unwrap();
-        let out = keep.map_or_else(|| tmp.path().to_owned(), std::path::PathBuf::from);
-        std::fs::create_dir_all(&out).unwrap();
+        let (_tmp, out) = sample_dir();
         convergence(&out.join("convergence.png"), &fig4()).unwrap();
         convergence(&out.join("convergence.svg"), &fig4()).unwrap();
         let many = ConvergenceData {

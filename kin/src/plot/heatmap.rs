@@ -745,6 +745,7 @@ impl HeatmapData {
 
 #[cfg(test)]
 mod tests {
+    use super::super::test_support::{Expected, assert_writes_svg_and_png, sample_dir};
     use super::*;
 
     /// The errata's spherical determinant c_φ c6 (L + 2 r c5 c6)(L c5 c6 + 2 r).
@@ -785,13 +786,6 @@ mod tests {
             curves: vec![],
             points: vec![],
         }
-    }
-
-    fn png_size(bytes: &[u8]) -> (u32, u32) {
-        let decoder = png::Decoder::new(std::io::Cursor::new(bytes));
-        let reader = decoder.read_info().expect("valid PNG");
-        let info = reader.info();
-        (info.width, info.height)
     }
 
     #[test]
@@ -839,23 +833,22 @@ mod tests {
             label: "refined singular point".into(),
             points: vec![(0.0, 90.0)],
         }];
-        let svg = dir.path().join("map.svg");
-        heatmap(&svg, &data).unwrap();
-        let s = std::fs::read_to_string(&svg).unwrap();
-        assert!(s.len() > 10_000, "{} bytes", s.len());
-        for label in [
-            "θ5 (deg)",
-            "θ6 (deg)",
-            "|det J| (m², log scale)",
-            "Spherical arm",
-        ] {
-            assert!(s.contains(label), "SVG lacks `{label}`");
-        }
-        let png = dir.path().join("map.png");
-        heatmap(&png, &data).unwrap();
-        let bytes = std::fs::read(&png).unwrap();
-        assert!(bytes.len() > 20_000, "{} bytes", bytes.len());
-        assert_eq!(png_size(&bytes), (WIDTH, HEIGHT));
+        assert_writes_svg_and_png(
+            dir.path(),
+            "map",
+            |path| heatmap(path, &data),
+            &Expected {
+                svg_min_bytes: 10_000,
+                svg_labels: &[
+                    "θ5 (deg)",
+                    "θ6 (deg)",
+                    "|det J| (m², log scale)",
+                    "Spherical arm",
+                ],
+                png_min_bytes: 20_000,
+                png_size: (WIDTH, HEIGHT),
+            },
+        );
     }
 
     #[test]
@@ -937,10 +930,7 @@ mod tests {
     /// Renders the sample maps for visual inspection (into `$KIN_PLOT_SAMPLES` if set).
     #[test]
     fn sample_heatmaps() {
-        let keep = std::env::var_os("KIN_PLOT_SAMPLES");
-        let tmp = tempfile::tempdir().unwrap();
-        let out = keep.map_or_else(|| tmp.path().to_owned(), std::path::PathBuf::from);
-        std::fs::create_dir_all(&out).unwrap();
+        let (_tmp, out) = sample_dir();
         let data = spherical_map(90.0, 1.0);
         heatmap(&out.join("heatmap-spherical-90.png"), &data).unwrap();
         heatmap(&out.join("heatmap-spherical-90.svg"), &data).unwrap();

@@ -17,6 +17,8 @@ mod convergence;
 mod font;
 mod heatmap;
 mod raster;
+#[cfg(test)]
+mod test_support;
 
 use std::path::Path;
 

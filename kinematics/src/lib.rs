@@ -12,6 +12,8 @@ pub mod ik;
 pub mod interpreter;
 pub mod robot;
 pub mod singularity;
+#[cfg(test)]
+mod test_support;
 
 pub use error::KinematicsError;
 pub use interpreter::DhRobot;

@@ -378,20 +378,8 @@ pub fn arm_inverse(robot: &dyn Kinematics, p_f: &Vector3<f64>) -> Result<Vec<Arm
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::DhRobot;
     use crate::ik::types::translation;
-
-    fn robot(name: &str) -> DhRobot {
-        let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-    }
-
-    fn lcg(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::test_support::{lcg, robot};
 
     /// For random arm configurations: every branch reaches the same forearm origin through
     /// the interpreter's forearm chain, and the generating configuration is one of them.

@@ -263,12 +263,7 @@ pub fn solve(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::DhRobot;
-
-    fn robot(name: &str) -> DhRobot {
-        let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-    }
+    use crate::test_support::robot;
 
     #[test]
     fn cartesian_gives_four_with_two_positions() {

@@ -763,12 +763,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::DhRobot;
-
-    fn robot(name: &str) -> DhRobot {
-        let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-    }
+    use crate::test_support::robot;
 
     #[test]
     fn first_cpe_is_the_offset_and_runs_converge() {

@@ -312,13 +312,8 @@ pub fn follow(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::DhRobot;
     use crate::ik::types::Method;
-
-    fn robot(name: &str) -> DhRobot {
-        let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-    }
+    use crate::test_support::robot;
 
     fn sol(joints: Vec<f64>, err: f64) -> Solution {
         Solution {

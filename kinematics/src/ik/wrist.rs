@@ -540,21 +540,8 @@ impl WristGeometry {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::DhRobot;
     use crate::ik::types::{rotation, rotation_angle_between, translation};
-
-    fn robot(name: &str) -> DhRobot {
-        let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        DhRobot::from_path(std::path::Path::new(&path)).unwrap_or_else(|e| panic!("{e}"))
-    }
-
-    /// Deterministic pseudo-random numbers in [-1, 1).
-    fn lcg(state: &mut u64) -> f64 {
-        *state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((*state >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    }
+    use crate::test_support::{lcg, robot};
 
     #[test]
     fn duj_forward_matches_dh_chain() {

@@ -833,13 +833,8 @@ impl fmt::Display for Shard {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::interpreter::DhRobot;
     use crate::robot::Kinematics;
-
-    fn robot(name: &str) -> DhRobot {
-        let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        DhRobot::from_path(std::path::Path::new(&path)).unwrap()
-    }
+    use crate::test_support::robot;
 
     #[test]
     fn parses_paper_wrist_grid_in_degrees() {

@@ -280,11 +280,7 @@ pub fn manipulability<K: Kinematics + ?Sized>(
 mod tests {
     use super::*;
     use crate::interpreter::DhRobot;
-
-    fn robot(name: &str) -> DhRobot {
-        let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        DhRobot::from_path(std::path::Path::new(&path)).unwrap()
-    }
+    use crate::test_support::robot;
 
     #[test]
     fn det_exponent_counts_prismatic_joints() {

@@ -1056,12 +1056,8 @@ mod tests {
     use super::*;
     use crate::interpreter::DhRobot;
     use crate::singularity::grid::AngleUnit;
+    use crate::test_support::robot;
     use std::sync::atomic::AtomicU64;
-
-    fn robot(name: &str) -> DhRobot {
-        let path = format!("{}/../robots/toml/{name}.toml", env!("CARGO_MANIFEST_DIR"));
-        DhRobot::from_path(std::path::Path::new(&path)).unwrap()
-    }
 
     /// Brute force over every point and every neighbour pair, for comparison.
     fn brute(r: &DhRobot, g: &Grid, threshold: f64) -> (u64, u64, Vec<u64>, u64) {

@@ -117,6 +117,7 @@ use nalgebra::{Matrix2, Matrix4, Vector2, Vector3};
 
 use crate::ik::closed_form;
 use crate::ik::numeric::{self, NumericOptions, insert_distinct};
+use crate::ik::solutions::sort_lexicographic;
 use crate::ik::structure::{ArmLengths, IkStructure, WristStructure, ik_structure};
 use crate::ik::types::inverse_rigid;
 use crate::ik::types::{IkError, Method, Solution, rotation, translation, validate_pose, verify};
@@ -1279,17 +1280,6 @@ fn articulated(setup: &Setup<'_>, stats: &mut CompleteSolve) -> Result<Vec<Candi
 // Public API.
 // ---------------------------------------------------------------------------------------
 
-fn sort_solutions(v: &mut [Solution]) {
-    v.sort_by(|a, b| {
-        a.joints
-            .iter()
-            .zip(&b.joints)
-            .map(|(x, y)| x.total_cmp(y))
-            .find(|o| o.is_ne())
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
-}
-
 /// Every real solution for `target` (`T_base_last`, metres) with the bookkeeping of the
 /// reduction; see the module docs for the method, the guarantee and its exclusions. Prepares
 /// the robot on every call; hold a [`CompleteSolver`] to solve many poses.
@@ -1327,7 +1317,7 @@ impl CompleteSolver<'_> {
             match closed_form::decoupled(robot, target) {
                 Ok(mut v) => {
                     stats.reduced_roots = v.len();
-                    sort_solutions(&mut v);
+                    sort_lexicographic(&mut v);
                     stats.solutions = v;
                 }
                 Err(IkError::Unreachable { .. }) => {}
@@ -1358,7 +1348,7 @@ impl CompleteSolver<'_> {
             }
         };
         finish(&setup, &candidates, &mut stats)?;
-        sort_solutions(&mut stats.solutions);
+        sort_lexicographic(&mut stats.solutions);
         Ok(stats)
     }
 

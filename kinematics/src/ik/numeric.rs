@@ -587,14 +587,7 @@ pub fn many_start(
             insert_distinct(robot, &mut found, s, DEDUPE_TOLERANCE);
         }
     }
-    found.sort_by(|a, b| {
-        a.joints
-            .iter()
-            .zip(&b.joints)
-            .map(|(x, y)| x.total_cmp(y))
-            .find(|o| o.is_ne())
-            .unwrap_or(std::cmp::Ordering::Equal)
-    });
+    crate::ik::solutions::sort_lexicographic(&mut found);
     found
 }
 

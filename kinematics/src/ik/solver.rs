@@ -122,6 +122,25 @@ fn numeric_accept(s: &Solution, tol: f64) -> bool {
     s.position_error <= tol && s.orientation_error <= tol
 }
 
+/// The many-start numeric search of `opts` (starts, seed, options), keeping only the solutions
+/// [`numeric_accept`] passes.
+fn accepted_many_start(
+    robot: &dyn Kinematics,
+    pose: &Matrix4<f64>,
+    opts: &SolveOptions,
+) -> Vec<Solution> {
+    numeric::many_start(
+        robot,
+        pose,
+        opts.numeric_starts,
+        opts.rng_seed,
+        &opts.numeric,
+    )
+    .into_iter()
+    .filter(|s| numeric_accept(s, opts.accept_tolerance))
+    .collect()
+}
+
 fn describe(traces: &[BranchTrace]) -> String {
     let mut parts = Vec::new();
     for t in traces {
@@ -245,16 +264,7 @@ pub fn solve_all_with(
                     }
                 }
                 if out.is_empty() {
-                    out = numeric::many_start(
-                        robot,
-                        pose,
-                        opts.numeric_starts,
-                        opts.rng_seed,
-                        &opts.numeric,
-                    )
-                    .into_iter()
-                    .filter(|s| numeric_accept(s, opts.accept_tolerance))
-                    .collect();
+                    out = accepted_many_start(robot, pose, opts);
                 }
             }
             if out.is_empty() {
@@ -273,16 +283,7 @@ pub fn solve_all_with(
             out
         }
         Strategy::Numeric => {
-            let out: Vec<Solution> = numeric::many_start(
-                robot,
-                pose,
-                opts.numeric_starts,
-                opts.rng_seed,
-                &opts.numeric,
-            )
-            .into_iter()
-            .filter(|s| numeric_accept(s, opts.accept_tolerance))
-            .collect();
+            let out = accepted_many_start(robot, pose, opts);
             if out.is_empty() {
                 return Err(IkError::Unreachable {
                     reason: format!(

@@ -356,7 +356,7 @@ impl Progress {
         let bar = if visible && std::io::stderr().is_terminal() {
             let bar = ProgressBar::new(1);
             bar.set_style(
-                ProgressStyle::with_template("{msg:<44} {bar:30} {pos}/{len}  {elapsed}")
+                ProgressStyle::with_template("{bar:24} {pos:>9}/{len:<9} {elapsed:>4} {wide_msg}")
                     .unwrap_or_else(|_| ProgressStyle::default_bar()),
             );
             bar

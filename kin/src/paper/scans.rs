@@ -337,12 +337,13 @@ pub fn det_map(
     let (mut res, summary) = run_scan(robot, &g, &opts, &Progress::new(false))?;
     res.brackets.sort_by_key(|b| (b.lower.index, b.axis));
     let refined = refine_brackets(robot, &res, res.brackets.len())?;
-    let stride = refined.len().div_ceil(max_marks.max(1)).max(1);
+    let shown = refined.len().min(max_marks.max(1));
     let mut points = Vec::new();
     if !refined.is_empty() {
-        let drawn: Vec<(f64, f64)> = refined
-            .iter()
-            .step_by(stride)
+        // Evenly spread over the list in grid order (a fractional stride, so that alternating
+        // curves are all sampled).
+        let drawn: Vec<(f64, f64)> = (0..shown)
+            .map(|k| &refined[k * refined.len() / shown])
             .map(|f| (disp(xa.joint, f.q[xa.joint]), disp(ya.joint, f.q[ya.joint])))
             .collect();
         points.push(PointSet {

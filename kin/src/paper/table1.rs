@@ -33,7 +33,7 @@ use rand::rngs::StdRng;
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::report::{Markdown, distribution, num, pct, sci};
+use super::report::{Markdown, distribution, pct, sci};
 use super::{Agreement, Claim, PaperRobot, Progress, Robots, Settings, fraction, quantile};
 
 /// Table 1's "overall solutions" per robot, as printed.
@@ -400,7 +400,7 @@ impl Table1 {
                     format!("{}", m.not_in_complete),
                     sci(m.max_position_error_m),
                     sci(m.max_orientation_error_rad),
-                    format!("{} / {}", num(m.median_us), num(m.p99_us)),
+                    format!("{:.1} / {:.1}", m.median_us, m.p99_us),
                 ]);
             }
         }

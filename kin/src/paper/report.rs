@@ -272,24 +272,30 @@ fn errata(md: &mut Markdown, report: &super::Report) {
         "median CPE ratio 0.02–0.04; 1 mm in 2 iterations for 80–88% of branch runs (44% articulated)".into(),
         fig.join("; "),
     ]);
-    for c in &report.section4.robots {
-        let at = |r: f64| {
-            c.radii
-                .iter()
-                .find(|x| (x.r - r).abs() < 1e-12)
-                .map_or(f64::NAN, |x| x.scan.min_abs)
-        };
-        rows.push(vec![
-            "cylindrical: min |det| ≈ 0.22 at r = 0.2 m, ≈ 1.07 at r = 1 m; the 0.2 bound fails at r = 0.1 m".into(),
+    let cyl: Vec<String> = report
+        .section4
+        .robots
+        .iter()
+        .map(|c| {
+            let at = |r: f64| {
+                c.radii
+                    .iter()
+                    .find(|x| (x.r - r).abs() < 1e-12)
+                    .map_or(f64::NAN, |x| x.scan.min_abs)
+            };
             format!(
                 "{}: {} at r = 0.2 m, {} at r = 1 m, {} at r = 0.1 m",
                 c.robot,
                 num(at(0.2)),
                 num(at(1.0)),
                 num(at(0.1))
-            ),
-        ]);
-    }
+            )
+        })
+        .collect();
+    rows.push(vec![
+        "cylindrical: min |det| ≈ 0.22 at r = 0.2 m, ≈ 1.07 at r = 1 m; the 0.2 bound fails at r = 0.1 m".into(),
+        cyl.join("; "),
+    ]);
     if let Some(c) = report
         .section4
         .robots

@@ -468,7 +468,7 @@ fn claims(cyl: &[Cylinder]) -> Vec<Claim> {
         .collect();
     claims.push(Claim::new(
         "Sec. 4.2",
-        "the 360° sweep of θ",
+        "θ over 360°: det J does not depend on θ",
         "θ was varied over 360° in one-degree steps",
         format!(
             "det J does not depend on θ or h (the arm turns rigidly about and slides along the base axis), so the sweep is redundant: {}",

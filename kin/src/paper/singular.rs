@@ -332,8 +332,8 @@ fn spherical(robots: &Robots, settings: &Settings, progress: &Progress) -> Resul
         base_joint_independence(r, theta, settings.seed ^ 0x5e, level.pick(200, 2000, 20000));
     let (ps, rs, s4, ws) = level.pick(
         (17.0, 0.25, 60.0, 25.0),
-        (5.0, 0.1, 30.0, 10.0),
-        (1.0, 0.05, 15.0, 5.0),
+        (2.5, 0.05, 15.0, 5.0),
+        (1.0, 0.05, 15.0, 2.5),
     );
     let vary = format!(
         "phi=-85:85:{ps},r=0.2:1.2:{rs},theta4=-180:{}:{s4},theta5=-50:50:{ws},theta6=-50:50:{ws}",

@@ -201,6 +201,18 @@ impl Chain {
         self.end = self.end.then(dag, motion, value);
     }
 
+    /// Records a joint motion acting in the current end frame without applying it: the
+    /// Jacobian gets its column, the frames stay as if the joint were at zero. Only sound
+    /// where the motion moves everything after it rigidly and the result is invariant under
+    /// that motion (the determinant, see `compile::determinant_chain`).
+    pub fn record(&mut self, motion: Motion, value: &Affine) {
+        self.joint_motions.push(JointMotion {
+            motion,
+            value: value.clone(),
+            frame: self.end,
+        });
+    }
+
     /// Appends a fixed transform.
     pub fn push_fixed(&mut self, dag: &mut Dag, t: &FixedTransform) {
         let fixed = Frame::fixed(dag, t);

@@ -68,7 +68,11 @@ pub fn compile(model: &RobotModel) -> CompiledRobot {
     }
     let fk = chain.end.to_array();
     let jac = jacobian(&mut dag, dof, &chain.joint_motions, chain.end.p);
-    let det = (dof == 6).then(|| determinant(&mut dag, 6, &jac));
+    let det = (dof == 6).then(|| {
+        let reduced = determinant_chain(&mut dag, model);
+        let jac = jacobian(&mut dag, dof, &reduced.joint_motions, reduced.end.p);
+        determinant(&mut dag, 6, &jac)
+    });
 
     let wrist = model.ik.as_ref().map(|ik| {
         let start = Frame::identity(&mut dag);
@@ -95,4 +99,48 @@ pub fn compile(model: &RobotModel) -> CompiledRobot {
         forearm: forearm.map(|f| f.to_array()),
         wrist,
     }
+}
+
+/// The chain the determinant is computed on: the Jacobian expressed in the frame after the
+/// longest prefix of motions that move the rest of the robot rigidly.
+///
+/// `det J` is invariant when every column is transformed by the same rigid motion
+/// (`diag(R, R)` has determinant 1), so the prefix can be dropped: the base transform, leading
+/// constant motions, and leading rotations about / slides along the base z line whose joint
+/// variable appears nowhere else (e.g. θ1 of an articulated arm, h and θ of a cylindrical arm).
+/// Those joints keep their Jacobian columns, taken at the frame where the prefix ends (their
+/// axis is that frame's z line). The determinant then needs no `sin_cos` of those joints.
+fn determinant_chain(dag: &mut Dag, model: &RobotModel) -> Chain {
+    let mut uses = vec![0usize; model.dof()];
+    for row in &model.rows {
+        for (_, value) in crate::chain::row_motions(model.convention, row) {
+            for t in &value.terms {
+                uses[t.joint] += 1;
+            }
+        }
+    }
+    let mut chain = Chain::new(Frame::identity(dag));
+    let mut leading = true;
+    let mut seen_joint = false;
+    for row in &model.rows {
+        for (motion, value) in crate::chain::row_motions(model.convention, row) {
+            if leading {
+                let along_z = matches!(motion, Motion::RotZ | Motion::TransZ);
+                if value.terms.is_empty() && (value.constant == 0.0 || !seen_joint || along_z) {
+                    continue;
+                }
+                if along_z && value.terms.len() == 1 && uses[value.terms[0].joint] == 1 {
+                    chain.record(motion, value);
+                    seen_joint = true;
+                    continue;
+                }
+                leading = false;
+            }
+            chain.push(dag, motion, value);
+        }
+    }
+    if let Some(tool) = &model.tool {
+        chain.push_fixed(dag, tool);
+    }
+    chain
 }

@@ -196,7 +196,7 @@ pub fn run(args: &Args) -> Result<()> {
         let r = s.range(grid.len());
         r.end - r.start
     });
-    let bar = if !args.json && std::io::stderr().is_terminal() {
+    let bar = if !args.json && std::io::stdout().is_terminal() && std::io::stderr().is_terminal() {
         let bar = ProgressBar::new(total);
         bar.set_style(
             ProgressStyle::with_template("{bar:40} {pos}/{len} points  {per_sec}  eta {eta}")

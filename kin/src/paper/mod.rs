@@ -353,7 +353,7 @@ pub struct Progress {
 impl Progress {
     /// A bar when `visible` and stderr is a terminal, else a hidden one.
     pub fn new(visible: bool) -> Progress {
-        let bar = if visible && std::io::stderr().is_terminal() {
+        let bar = if visible && std::io::stdout().is_terminal() && std::io::stderr().is_terminal() {
             let bar = ProgressBar::new(1);
             bar.set_style(
                 ProgressStyle::with_template("{bar:24} {pos:>9}/{len:<9} {elapsed:>4} {wide_msg}")

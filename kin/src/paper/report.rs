@@ -36,9 +36,10 @@ impl Markdown {
         self.text.push('\n');
     }
 
-    /// A table; `|` inside cells is escaped.
+    /// A table; `|` inside headers and cells is escaped.
     pub fn table<S: AsRef<str>>(&mut self, headers: &[&str], rows: &[Vec<S>]) {
         let esc = |s: &str| s.replace('|', "\\|");
+        let headers: Vec<String> = headers.iter().map(|h| esc(h)).collect();
         let _ = writeln!(self.text, "| {} |", headers.join(" | "));
         let _ = writeln!(
             self.text,
@@ -145,7 +146,7 @@ pub fn render(report: &super::Report, robots: &super::Robots) -> String {
         "Produced by `{}` (kin {}, {} build) in {}. Every number below was computed by this \
          run; the paper's statements are quoted beside them. Units: metres and radians inside, \
          degrees where shown with °. The ERRATA referred to is \
-         `shared/paper/ERRATA.md`, an independent check of the paper.",
+         `docs/williams-1999-errata.md` (in this repository), an independent check of the paper.",
         report.meta.command,
         report.meta.version,
         report.meta.profile,

@@ -5,6 +5,7 @@
 //! Reproduce: `cargo bench -p robots --bench kinematics`, then
 //! `python3 scripts/bench_table.py` to rebuild the table in BENCHMARKS.md.
 
+#[path = "support/puma_hand.rs"]
 mod puma_hand;
 
 use std::hint::black_box;

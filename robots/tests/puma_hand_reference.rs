@@ -1,7 +1,7 @@
 //! The benchmarks' hand-written PUMA 560 FK is only a fair reference if it is right:
 //! it must equal the interpreter (and so the generated code) everywhere.
 
-#[path = "../benches/puma_hand.rs"]
+#[path = "../benches/support/puma_hand.rs"]
 mod puma_hand;
 
 use kinematics::Kinematics;

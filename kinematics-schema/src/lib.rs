@@ -1,6 +1,6 @@
 //! The TOML robot format shared by the `#[derive(Robot)]` macro and the runtime loader.
 //!
-//! Pipeline: [`parse_str`] reads TOML with spans, [`validate`](crate::validate) turns it into a
+//! Pipeline: [`parse_str`] reads TOML with spans, the validation step turns it into a
 //! [`RobotModel`] and reports every problem at once as [`Diagnostics`], each with
 //! `file:line:column`. The format is documented in `docs/robot-format.md`.
 

@@ -1,6 +1,6 @@
 //! Plots for `kin scan` and `kin paper`: heat maps of a Jacobian measure over two varied joints
-//! with the singular curves marked ([`heatmap`]), and the paper's Fig. 4 convergence plot
-//! ([`convergence`]).
+//! with the singular curves marked ([`heatmap()`]), and the paper's Fig. 4 convergence plot
+//! ([`convergence()`]).
 //!
 //! The functions take plain data (numbers and strings, no kinematics types) and write SVG or
 //! PNG, chosen by the file extension. Text is drawn with the bundled DejaVu Sans font

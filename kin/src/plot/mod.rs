@@ -7,11 +7,6 @@
 //! ([`font`]), so PNGs have labels on a bare machine. Bad input and I/O failures are errors,
 //! never panics.
 
-#![allow(
-    dead_code,
-    unused_imports,
-    reason = "the callers (`kin scan`, `kin paper`) are written concurrently; tests use every item"
-)]
 
 mod convergence;
 mod font;
@@ -28,8 +23,8 @@ use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
-pub(crate) use convergence::{CPE_FLOOR_M, ConvergenceData, convergence};
-pub(crate) use heatmap::{Curve, HeatmapData, PointSet, ZeroLevel, heatmap, zero_level_segments};
+pub(crate) use convergence::{ConvergenceData, convergence};
+pub(crate) use heatmap::{HeatmapData, PointSet, ZeroLevel, heatmap};
 
 /// Output format of a plot, chosen from the file extension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -7,7 +7,6 @@
 //! ([`font`]), so PNGs have labels on a bare machine. Bad input and I/O failures are errors,
 //! never panics.
 
-
 mod convergence;
 mod font;
 mod heatmap;

@@ -1292,7 +1292,6 @@ pub fn solve_all_detailed(
     robot: &dyn Kinematics,
     target: &Matrix4<f64>,
 ) -> Result<CompleteSolve, IkError> {
-    validate_pose(target)?;
     CompleteSolver::new(robot)?.solve(target)
 }
 
@@ -1445,7 +1444,6 @@ pub fn fast_path_certificate(
     robot: &dyn Kinematics,
     target: &Matrix4<f64>,
 ) -> Result<FastPathCertificate, IkError> {
-    validate_pose(target)?;
     CompleteSolver::new(robot)?.certificate(target)
 }
 

@@ -7,6 +7,7 @@
 pub mod classify;
 mod diagnostics;
 mod expr;
+pub mod general6r;
 pub mod geometry;
 pub mod model;
 pub mod plan;

@@ -90,9 +90,10 @@ pub mod eigen;
 pub mod elimination;
 
 use elimination::{
-    Chain, LeftSide, M3, V3, cross, dot, expand12, mm, monomials, mtm, mv, rot, sub, to_half_angle,
+    Chain, LeftSide, M3, RightMap, V3, cross, dot, expand12, mm, monomials, mtm, mv, rot, sub,
+    to_half_angle,
 };
-use kinematics_schema::classify::classify;
+use kinematics_schema::general6r::{Prepared6r, Variant};
 use kinematics_schema::model::RobotModel;
 use nalgebra::{Matrix4, Matrix6, Vector6};
 use std::f64::consts::PI;
@@ -120,39 +121,8 @@ pub const NEAR_REAL_TOLERANCE: f64 = 1e-5;
 /// geometry) splits into a complex pair of size about `ε^(1/m)` for a perturbation `ε`.
 pub const PERTURBED_NEAR_REAL: f64 = 0.1;
 
-/// Why a [`General6r`] could not be prepared.
-#[derive(Clone, Debug, PartialEq)]
-pub enum General6rError {
-    /// An entry of the form is not finite.
-    NonFinite,
-    /// The model is not a simple chain (one motion per joint, invertible coupling).
-    NotSimpleChain(String),
-    /// The model does not have six revolute motions.
-    NotSixRevolute(String),
-    /// Axis `index` (0-based) is not a unit vector (norm given).
-    NotUnitAxis {
-        /// 0-based axis index.
-        index: usize,
-        /// Its norm.
-        norm: f64,
-    },
-}
-
-impl fmt::Display for General6rError {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match self {
-            General6rError::NonFinite => write!(f, "the kinematic form has a non-finite entry"),
-            General6rError::NotSimpleChain(e) | General6rError::NotSixRevolute(e) => {
-                write!(f, "the general 6R solver needs six revolute motions: {e}")
-            }
-            General6rError::NotUnitAxis { index, norm } => {
-                write!(f, "axis {} is not a unit vector (norm {norm})", index + 1)
-            }
-        }
-    }
-}
-
-impl std::error::Error for General6rError {}
+/// Why a [`General6r`] could not be prepared (shared with the derive macro's preparation).
+pub use kinematics_schema::general6r::General6rError;
 
 /// Why an answer is not certified complete.
 #[derive(Clone, Debug, PartialEq)]
@@ -275,21 +245,40 @@ struct Prepared {
     singular: bool,
     /// The pose-independent deflation of the spurious roots `t = ±i` (`eigen::Deflation`).
     deflation: Option<eigen::Deflation>,
+    /// Position in [`General6r`]'s variants (selects the right-side function).
+    index: usize,
 }
 
 impl Prepared {
-    fn new(chain: Chain, reversed: bool, perturbed: bool) -> Prepared {
-        let left = chain.left_side();
+    fn new(variant: &Variant, index: usize) -> Prepared {
+        let left = variant.left;
         let deflation = eigen::Deflation::new(&left.p[1], &left.p[2], elimination::to_half_angle);
         Prepared {
             left,
-            chain,
-            reversed,
-            perturbed,
+            chain: variant.chain,
+            reversed: variant.reversed,
+            perturbed: variant.perturbed,
             singular: false,
             deflation,
+            index,
         }
     }
+}
+
+/// The right-side coefficient matrix `Y` (14×9, over `(1, cos u1, sin u1) ⊗ (1, cos u2, sin
+/// u2)`) of one variant's chain for a target `(R_0T, p_0T)` given in that variant's
+/// orientation and scaled length unit: the function `#[derive(Robot)]` generates per variant
+/// (straight-line code, the robot's constants folded), see [`General6r::from_generated`].
+pub type RightSideFn = fn(&[[f64; 3]; 3], &[f64; 3]) -> [[f64; 9]; 14];
+
+/// Where the per-pose right-side coefficients come from.
+#[derive(Clone, Debug)]
+enum RightSource {
+    /// The interpreter: the map `K` of each variant, computed at load time, applied as a
+    /// matrix product.
+    Interpreted(Vec<RightMap>),
+    /// Generated code, one function per variant.
+    Generated([RightSideFn; 6]),
 }
 
 /// A general 6R inverse-kinematics solver for one chain, prepared once (see the module docs).
@@ -308,37 +297,15 @@ pub struct General6r {
     original: Chain,
     /// `C⁻¹` (row-major): joints `q = C⁻¹ u`, when prepared from a robot model.
     joints_from_motion: Option<[[f64; 6]; 6]>,
+    /// The per-pose right-side coefficients.
+    right: RightSource,
 }
 
-/// Sizes of the seeded perturbations of the perturbed variant pairs, tried in this order
-/// (radians for the axes, scaled length units for the offsets; see the module docs). A
-/// smaller one keeps the perturbed roots closer to the exact ones; a larger one separates
-/// roots that the exact geometry makes multiple (measured: 1e-4 certifies the KUKA KR 6 and
-/// the CRX-10iA, 1e-3 the PUMA 560).
-pub const PERTURBATIONS: [f64; 2] = [1e-4, 1e-3];
+pub use kinematics_schema::general6r::PERTURBATIONS;
 
-/// The chain with every axis turned and every offset moved by about `eps` (seeded), so that
-/// special geometry (intersecting, parallel, perpendicular axes) becomes generic.
-fn perturb(chain: &Chain, eps: f64, seed: u64) -> Chain {
-    let mut rng = seed;
-    let mut next = move || {
-        rng = rng
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        ((rng >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-    };
-    let mut out = *chain;
-    for h in &mut out.h {
-        let d = [next() * eps, next() * eps, next() * eps];
-        let v = elimination::add(h, &d);
-        let n = dot(&v, &v).sqrt();
-        *h = v.map(|x| x / n);
-    }
-    for p in &mut out.p[1..6] {
-        *p = elimination::add(p, &[next() * eps, next() * eps, next() * eps]);
-    }
-    out
-}
+/// The reciprocal condition of the leading matrix `A` below which an answer is not certified
+/// ([`Uncertainty::SingularPencil`]): the eigenvalue error grows like `ε / rcond`.
+pub const CERTIFY_RCOND: f64 = 1e-9;
 
 /// Seeded offsets tried for the elimination angle (radians): fixed irrational-looking values
 /// so that results are reproducible.
@@ -347,43 +314,39 @@ const OFFSETS: [f64; 4] = [0.7390851332, 2.2360679775, -1.3862943611, 2.9512458]
 impl General6r {
     /// Prepares the solver for a kinematic form (axes must be unit vectors, entries finite).
     pub fn new(form: &KinematicForm) -> Result<General6r, General6rError> {
-        let finite = form.h.iter().flatten().all(|v| v.is_finite())
-            && form.p.iter().flatten().all(|v| v.is_finite())
-            && form.r_6t.iter().flatten().all(|v| v.is_finite());
-        if !finite {
-            return Err(General6rError::NonFinite);
-        }
-        for (index, h) in form.h.iter().enumerate() {
-            let norm = dot(h, h).sqrt();
-            if (norm - 1.0).abs() > 1e-9 {
-                return Err(General6rError::NotUnitAxis { index, norm });
-            }
-        }
-        let original = Chain {
-            h: form.h,
-            p: form.p,
-            r_6t: form.r_6t,
-        };
-        let total: f64 = form.p.iter().map(|p| dot(p, p).sqrt()).sum();
-        let scale = if total > 1e-9 { total / 7.0 } else { 1.0 };
-        let mut scaled = original;
-        for p in &mut scaled.p {
-            *p = p.map(|v| v / scale);
-        }
-        let rev = scaled.reversed();
-        let variants = [
-            Prepared::new(scaled, false, false),
-            Prepared::new(rev, true, false),
-            Prepared::new(perturb(&scaled, PERTURBATIONS[0], 0x6a09_e667), false, true),
-            Prepared::new(perturb(&rev, PERTURBATIONS[0], 0xbb67_ae85), true, true),
-            Prepared::new(perturb(&scaled, PERTURBATIONS[1], 0x6a09_e667), false, true),
-            Prepared::new(perturb(&rev, PERTURBATIONS[1], 0xbb67_ae85), true, true),
-        ];
+        Ok(General6r::from_prepared(&Prepared6r::new(form)?))
+    }
+
+    /// The interpreter's solver for a preparation ([`Prepared6r::new`], `from_model` or
+    /// `for_model`, done at load time): the right-side map `K` of each variant is computed
+    /// here and applied per pose as a matrix product.
+    pub fn from_prepared(prepared: &Prepared6r) -> General6r {
+        let maps = prepared
+            .variants
+            .iter()
+            .map(|v| v.chain.right_map())
+            .collect();
+        General6r::assemble(prepared, RightSource::Interpreted(maps))
+    }
+
+    /// The solver of a robot whose preparation and right-side coefficients were generated at
+    /// compile time by `#[derive(Robot)]`: `prepared` is the generated `static` (the same
+    /// data [`Prepared6r::for_model`] computes at load time) and `right[k]` the generated
+    /// right side of variant `k` ([`RightSideFn`]). What remains to do at first use is
+    /// pose-independent too: the deflation subspace of each variant and the check, on three
+    /// sample poses, of which exact variants have an identically singular pencil.
+    pub fn from_generated(prepared: &Prepared6r, right: [RightSideFn; 6]) -> General6r {
+        General6r::assemble(prepared, RightSource::Generated(right))
+    }
+
+    fn assemble(prepared: &Prepared6r, right: RightSource) -> General6r {
+        let variants = std::array::from_fn(|k| Prepared::new(&prepared.variants[k], k));
         let mut solver = General6r {
             variants,
-            scale,
-            original,
-            joints_from_motion: None,
+            scale: prepared.scale,
+            original: prepared.original,
+            joints_from_motion: prepared.joints_from_motion,
+            right,
         };
         // Sample poses (seeded joint vectors) decide once whether an exact variant's pencil is
         // identically singular.
@@ -404,42 +367,61 @@ impl General6r {
             });
             solver.variants[k].singular = singular;
         }
-        Ok(solver)
+        solver
     }
 
     /// Prepares the solver for a validated robot model of six revolute joints whose motion
     /// variables are an invertible linear map of the joints (`u = C q`, e.g. FANUC's
     /// `J2 + J3`); [`General6r::joint_variables`] maps answers back to joints.
     pub fn from_model(model: &RobotModel) -> Result<General6r, General6rError> {
-        let chain = classify(model)
-            .chain
-            .map_err(|e| General6rError::NotSimpleChain(e.to_string()))?;
-        let form = chain
-            .kinematic_form()
-            .map_err(|e| General6rError::NotSixRevolute(e.to_string()))?;
-        let mut solver = General6r::new(&form)?;
-        let mut c = [[0.0; 6]; 6];
-        for (row, src) in c.iter_mut().zip(&chain.coupling_inverse) {
-            row.copy_from_slice(src);
-        }
-        solver.joints_from_motion = Some(c);
-        Ok(solver)
+        Ok(General6r::from_prepared(&Prepared6r::from_model(model)?))
     }
 
     /// The solver the IK driver uses for `model`: `Some` only for a six-revolute simple chain
     /// with no closed form ([`crate::schema::classify::Family::General`]) whose joint coupling
-    /// is an integer matrix with an integer inverse (angles are solved modulo 2π).
+    /// is an integer matrix with an integer inverse (angles are solved modulo 2π). The
+    /// interpreter's path ([`General6r::from_prepared`] of [`Prepared6r::for_model`]).
     pub fn for_model(model: &RobotModel) -> Option<General6r> {
-        let structure = classify(model);
-        if structure.family != crate::schema::classify::Family::General {
-            return None;
+        Prepared6r::for_model(model).map(|p| General6r::from_prepared(&p))
+    }
+
+    /// Whether the right-side coefficients come from generated code
+    /// ([`General6r::from_generated`]) rather than the interpreter's load-time map.
+    pub fn is_generated(&self) -> bool {
+        matches!(self.right, RightSource::Generated(_))
+    }
+
+    /// The left-side coefficient matrices `P0, Pc, Ps` (14×9 each) of variant `k` (0–5, in
+    /// the order of [`Prepared6r::variants`]); `None` for `k > 5`.
+    pub fn left_side(&self, k: usize) -> Option<&[[[f64; 9]; 14]; 3]> {
+        self.variants.get(k).map(|v| &v.left.p)
+    }
+
+    /// The right-side coefficient matrix `Y` (14×9) that variant `k` (0–5) uses for the target
+    /// `(R_0T, p_0T)` (base frame, metres): from the generated code or the interpreter's map,
+    /// whichever this solver holds. `None` for `k > 5`.
+    pub fn right_side(&self, k: usize, r_0t: &M3, p_0t: &V3) -> Option<[[f64; 9]; 14]> {
+        let prep = self.variants.get(k)?;
+        let ps = p_0t.map(|v| v / self.scale);
+        Some(if prep.reversed {
+            let rt = elimination::transpose(r_0t);
+            let pinv = mv(&rt, &ps).map(|v| -v);
+            self.right_coefficients(prep, &rt, &pinv)
+        } else {
+            self.right_coefficients(prep, r_0t, &ps)
+        })
+    }
+
+    /// `Y` of one variant for a target in its orientation and scale.
+    #[inline]
+    fn right_coefficients(&self, prep: &Prepared, r: &M3, p: &V3) -> [[f64; 9]; 14] {
+        match &self.right {
+            RightSource::Interpreted(maps) => {
+                let (_, pr, z) = prep.chain.reduce_pose(r, p);
+                maps[prep.index].apply(&pr, &z)
+            }
+            RightSource::Generated(f) => f[prep.index](r, p),
         }
-        let chain = structure.chain.as_ref().ok()?;
-        let integer = |m: &[Vec<f64>]| m.iter().flatten().all(|c| (c - c.round()).abs() <= 1e-12);
-        if !integer(&chain.coupling) || !integer(&chain.coupling_inverse) {
-            return None;
-        }
-        General6r::from_model(model).ok()
     }
 
     /// Joint variables `q = C⁻¹ u` of motion variables `u` (radians; the identity unless
@@ -538,8 +520,8 @@ impl General6r {
         let chain = &prep.chain;
         let reversed = prep.reversed;
         let mut reasons = Vec::new();
-        let (rd, pr, z) = chain.reduce_pose(r, p);
-        let y = chain.right_side(&pr, &z);
+        let rd = kinematics_schema::general6r::mmt(r, &chain.r_6t);
+        let y = self.right_coefficients(prep, r, p);
         let elim = right_elimination(&y);
         let n = &elim.rows;
         // P'(u3): the constant right column moves to the left.
@@ -587,6 +569,13 @@ impl General6r {
                 perturbed: prep.perturbed,
             };
         };
+        // A nearly singular leading matrix makes the eigenvalues unreliable (two real roots
+        // can come out as a complex pair beyond the near-real band): the solutions found are
+        // kept, but the answer is not certified (measured on a PUMA with every axis 1e-4 rad
+        // off: rcond 2e-12, one of 7 solutions missed).
+        if rc < CERTIFY_RCOND {
+            reasons.push(Uncertainty::SingularPencil { rcond: rc });
+        }
         let mut solutions: Vec<[f64; 6]> = Vec::new();
         let mut real_roots = 0usize;
         for &(re, im) in &roots {
@@ -1032,7 +1021,13 @@ mod tests {
                 p,
                 r_6t: rot(&[0.0, 0.6, 0.8], 0.7),
             };
-            let prep = Prepared::new(chain, false, false);
+            let variant = Variant {
+                chain,
+                left: chain.left_side(),
+                reversed: false,
+                perturbed: false,
+            };
+            let prep = Prepared::new(&variant, 0);
             let defl = prep.deflation.as_ref().expect("a generic chain deflates");
             let u: [f64; 6] = std::array::from_fn(|_| 3.0 * next());
             let (r, pp) = chain.fk(&u);

@@ -13,7 +13,9 @@
 //!    [`determinant`] its determinant by memoised Laplace expansion over structural non-zeros,
 //!    [`det_factor`] choosing the reference point and frames that make it cheapest and
 //!    factoring block-triangular Jacobians (arm block · wrist block);
-//! 4. [`emit`] writes each output set as a function body with one `let` per shared
+//! 4. [`general6r`] prepares the general 6R elimination of a chain without a closed form
+//!    (left-side matrices as a `static`, right-side coefficients as straight-line code);
+//! 5. [`emit`] writes each output set as a function body with one `let` per shared
 //!    sub-expression, and [`items`] wraps the bodies in the inherent and
 //!    `::kinematics::Kinematics` impls.
 //!
@@ -25,6 +27,7 @@ pub mod det_factor;
 pub mod determinant;
 pub mod emit;
 pub mod expr;
+pub mod general6r;
 pub mod items;
 pub mod jacobian;
 pub mod plan;

@@ -162,22 +162,9 @@ pub fn ik_all_fn(model: &RobotModel, has_motion_trig_fk: bool) -> TokenStream {
     }
 }
 
-/// The `Kinematics::general6r` method for a six-revolute chain without a closed form
-/// (family `General`): the general 6R solver prepared on first use, in a `static`. Nothing
-/// for other robots (the trait's default answers `None`).
+/// The `Kinematics::general6r` method for a six-revolute chain without a closed form: the
+/// elimination prepared at compile time ([`crate::general6r::general6r_method`]). Nothing for
+/// other robots (the trait's default answers `None`).
 pub fn general6r_method(model: &RobotModel) -> TokenStream {
-    let structure = kinematics_schema::classify::classify(model);
-    if structure.family != Family::General {
-        return TokenStream::new();
-    }
-    quote! {
-        fn general6r(&self) -> ::core::option::Option<&::kinematics::ik::general6r::General6r> {
-            static SOLVER: ::std::sync::OnceLock<
-                ::core::option::Option<::kinematics::ik::general6r::General6r>,
-            > = ::std::sync::OnceLock::new();
-            SOLVER
-                .get_or_init(|| ::kinematics::ik::general6r::General6r::for_model(self.model()))
-                .as_ref()
-        }
-    }
+    crate::general6r::general6r_method(model)
 }

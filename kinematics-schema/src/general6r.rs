@@ -260,6 +260,131 @@ impl RightMap {
     }
 }
 
+/// Relative size below which a coefficient of a [`RightProgram`] counts as zero: exact zeros of
+/// the geometry (zero lengths, axes along frame axes) come out of the preparation as a few ulps.
+pub const RIGHT_DROP: f64 = 1e-15;
+
+/// The right side of one chain as a fixed sequence of floating-point operations on the target
+/// `(r, p)` (the chain's orientation and scaled length unit): what the derive macro writes out
+/// as straight-line code and what the interpreter runs from this data, so that both compute the
+/// same bits.
+///
+/// `p'_i = p_i + Σ point[i]`, `z_i = Σ axis[i]`, `F = [1, fourteen(p', z)]` and
+/// `Y[e][col] = Σ terms[starts[n]..starts[n + 1]]` with `n = 9 e + col`: each sum is taken left
+/// to right over its terms `(index, coefficient)`, the first term starting the sum. In `point`
+/// the index `j < 3` means `r[i][j]` and `3` the constant 1; in `axis` it is `r[i][j]`; in
+/// `terms` it is the entry of `F`. Coefficients with magnitude at most [`RIGHT_DROP`] times the
+/// largest of their kind are left out.
+#[derive(Clone, Debug, PartialEq)]
+pub struct RightProgram {
+    /// Terms of `p'_i − p_i`: `−p01` (index 3) first, then `−(r_6tᵀ p6t)_j r[i][j]`.
+    pub point: [Vec<(usize, f64)>; 3],
+    /// Terms of `z_i`: `(r_6tᵀ h6)_j r[i][j]`.
+    pub axis: [Vec<(usize, f64)>; 3],
+    /// Terms of the 126 entries of `Y`, concatenated in row-major order.
+    pub terms: Vec<(usize, f64)>,
+    /// `terms[starts[n]..starts[n + 1]]` are those of entry `n = 9 e + col`.
+    pub starts: Vec<usize>,
+}
+
+/// A sum taken left to right, the first term starting it (`0.0` when there is none): the
+/// evaluation order of generated code.
+#[inline]
+fn ordered_sum(terms: impl Iterator<Item = f64>) -> f64 {
+    let mut acc: Option<f64> = None;
+    for t in terms {
+        acc = Some(match acc {
+            None => t,
+            Some(s) => s + t,
+        });
+    }
+    acc.unwrap_or(0.0)
+}
+
+impl RightProgram {
+    /// The program of `chain` (module docs: `Y = K F`).
+    pub fn new(chain: &Chain) -> RightProgram {
+        let k = chain.right_map().k;
+        let a = mtv(&chain.r_6t, &chain.p[6]);
+        let w = mtv(&chain.r_6t, &chain.h[5]);
+        let pose_max = a
+            .iter()
+            .chain(&w)
+            .chain(&chain.p[0])
+            .fold(1.0f64, |m, v| m.max(v.abs()));
+        let keep_pose = |c: f64| c.abs() > RIGHT_DROP * pose_max;
+        let point = std::array::from_fn(|i| {
+            std::iter::once((3, -chain.p[0][i]))
+                .chain((0..3).map(|j| (j, -a[j])))
+                .filter(|&(_, c)| keep_pose(c))
+                .collect()
+        });
+        let axis = std::array::from_fn(|_| {
+            (0..3)
+                .map(|j| (j, w[j]))
+                .filter(|&(_, c)| keep_pose(c))
+                .collect()
+        });
+        let kmax = k
+            .iter()
+            .flatten()
+            .flatten()
+            .fold(0.0f64, |m, v| m.max(v.abs()));
+        let mut terms = Vec::new();
+        let mut starts = vec![0];
+        for row in &k {
+            for entry in row {
+                terms.extend(
+                    entry
+                        .iter()
+                        .enumerate()
+                        .filter(|&(_, c)| c.abs() > RIGHT_DROP * kmax)
+                        .map(|(j, &c)| (j, c)),
+                );
+                starts.push(terms.len());
+            }
+        }
+        RightProgram {
+            point,
+            axis,
+            terms,
+            starts,
+        }
+    }
+
+    /// The reduced pose `(p', z)` of the target `(r, p)`, in the program's order.
+    #[inline]
+    pub fn reduced(&self, r: &M3, p: &V3) -> (V3, V3) {
+        let pr = std::array::from_fn(|i| {
+            let mut s = p[i];
+            for &(j, c) in &self.point[i] {
+                s += if j == 3 { c } else { c * r[i][j] };
+            }
+            s
+        });
+        let z = std::array::from_fn(|i| ordered_sum(self.axis[i].iter().map(|&(j, c)| c * r[i][j])));
+        (pr, z)
+    }
+
+    /// The right-side coefficient matrix `Y` (14×9) of the target `(r, p)`.
+    pub fn eval(&self, r: &M3, p: &V3) -> [[f64; 9]; 14] {
+        let (pr, z) = self.reduced(r, p);
+        let f14 = fourteen(&pr, &z);
+        let mut f = [1.0; 15];
+        f[1..].copy_from_slice(&f14);
+        let mut y = [[0.0; 9]; 14];
+        for (n, out) in y.iter_mut().flatten().enumerate() {
+            let terms = &self.terms[self.starts[n]..self.starts[n + 1]];
+            *out = ordered_sum(
+                terms
+                    .iter()
+                    .map(|&(j, c)| if j == 0 { c } else { c * f[j] }),
+            );
+        }
+        y
+    }
+}
+
 /// A 6R chain in product-of-exponentials form (a [`KinematicForm`]'s data): `R_0T = rot(h1,
 /// u1) … rot(h6, u6) r_6t`, `p_0T = p01 + R01 p12 + … + R06 p6t`, base frame.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -699,6 +824,39 @@ mod tests {
                     let fitted: f64 = (0..9).map(|k| linear[e][k] * m[k]).sum();
                     assert!((fitted - direct[e]).abs() < 1e-12, "{seed} {e}");
                 }
+            }
+        }
+    }
+
+    /// The program (zero coefficients left out, fixed order) computes `K F` of the reduced
+    /// pose to rounding, on generic chains and on a chain with axes along the frame axes.
+    #[test]
+    fn right_program_equals_the_dense_map() {
+        let mut special = chain(5);
+        special.h = [
+            [0.0, 0.0, 1.0],
+            [0.0, 1.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+            [0.0, 1.0, 0.0],
+            [1.0, 0.0, 0.0],
+        ];
+        special.p[1] = [0.0; 3];
+        for ch in (1..20).map(chain).chain([special]) {
+            let map = ch.right_map();
+            let program = RightProgram::new(&ch);
+            assert!(program.terms.len() <= 14 * 9 * 15);
+            let u = [0.9, -0.4, 1.3, -2.2, 0.6, 2.8];
+            let (r, p) = ch.fk(&u);
+            let (_, pr, z) = ch.reduce_pose(&r, &p);
+            let (pr2, z2) = program.reduced(&r, &p);
+            for i in 0..3 {
+                assert!((pr[i] - pr2[i]).abs() < 1e-14 && (z[i] - z2[i]).abs() < 1e-14);
+            }
+            let dense = map.apply(&pr, &z);
+            let sparse = program.eval(&r, &p);
+            for (a, b) in dense.iter().flatten().zip(sparse.iter().flatten()) {
+                assert!((a - b).abs() < 1e-13 * (1.0 + a.abs()), "{a} {b}");
             }
         }
     }

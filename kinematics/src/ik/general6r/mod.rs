@@ -90,7 +90,7 @@ pub mod eigen;
 pub mod elimination;
 
 use elimination::{
-    Chain, LeftSide, M3, RightMap, V3, cross, dot, expand12, mm, monomials, mtm, mv, rot, sub,
+    Chain, LeftSide, M3, RightProgram, V3, cross, dot, expand12, mm, monomials, mtm, mv, rot, sub,
     to_half_angle,
 };
 use kinematics_schema::general6r::{Prepared6r, Variant};
@@ -274,9 +274,10 @@ pub type RightSideFn = fn(&[[f64; 3]; 3], &[f64; 3]) -> [[f64; 9]; 14];
 /// Where the per-pose right-side coefficients come from.
 #[derive(Clone, Debug)]
 enum RightSource {
-    /// The interpreter: the map `K` of each variant, computed at load time, applied as a
-    /// matrix product.
-    Interpreted(Vec<RightMap>),
+    /// The interpreter: the program of each variant (the map `K` with its zero entries left
+    /// out), prepared at load time and run from data; the same operations, in the same order,
+    /// as the generated functions.
+    Interpreted(Vec<RightProgram>),
     /// Generated code, one function per variant.
     Generated([RightSideFn; 6]),
 }
@@ -318,13 +319,13 @@ impl General6r {
     }
 
     /// The interpreter's solver for a preparation ([`Prepared6r::new`], `from_model` or
-    /// `for_model`, done at load time): the right-side map `K` of each variant is computed
-    /// here and applied per pose as a matrix product.
+    /// `for_model`, done at load time): the right-side program of each variant
+    /// ([`RightProgram`], the map `K`) is prepared here and run per pose from data.
     pub fn from_prepared(prepared: &Prepared6r) -> General6r {
         let maps = prepared
             .variants
             .iter()
-            .map(|v| v.chain.right_map())
+            .map(|v| RightProgram::new(&v.chain))
             .collect();
         General6r::assemble(prepared, RightSource::Interpreted(maps))
     }
@@ -416,10 +417,7 @@ impl General6r {
     #[inline]
     fn right_coefficients(&self, prep: &Prepared, r: &M3, p: &V3) -> [[f64; 9]; 14] {
         match &self.right {
-            RightSource::Interpreted(maps) => {
-                let (_, pr, z) = prep.chain.reduce_pose(r, p);
-                maps[prep.index].apply(&pr, &z)
-            }
+            RightSource::Interpreted(programs) => programs[prep.index].eval(r, p),
             RightSource::Generated(f) => f[prep.index](r, p),
         }
     }

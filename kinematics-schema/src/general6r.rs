@@ -285,6 +285,10 @@ pub struct RightProgram {
     pub terms: Vec<(usize, f64)>,
     /// `terms[starts[n]..starts[n + 1]]` are those of entry `n = 9 e + col`.
     pub starts: Vec<usize>,
+    /// The non-empty entries `(n, start, length)` sorted by length: [`RightProgram::eval`]
+    /// runs them in this order so that the inner loop's trip count changes only a few times
+    /// per pose (a trip count that changes from entry to entry is mispredicted).
+    by_length: Vec<(usize, usize, usize)>,
 }
 
 /// A sum taken left to right, the first term starting it (`0.0` when there is none): the
@@ -344,11 +348,17 @@ impl RightProgram {
                 starts.push(terms.len());
             }
         }
+        let mut by_length: Vec<(usize, usize, usize)> = (0..126)
+            .map(|n| (n, starts[n], starts[n + 1] - starts[n]))
+            .filter(|&(_, _, len)| len > 0)
+            .collect();
+        by_length.sort_by_key(|&(n, _, len)| (len, n));
         RightProgram {
             point,
             axis,
             terms,
             starts,
+            by_length,
         }
     }
 
@@ -372,16 +382,17 @@ impl RightProgram {
         let f14 = fourteen(&pr, &z);
         let mut f = [1.0; 15];
         f[1..].copy_from_slice(&f14);
-        let mut y = [[0.0; 9]; 14];
-        for (n, out) in y.iter_mut().flatten().enumerate() {
-            let terms = &self.terms[self.starts[n]..self.starts[n + 1]];
-            *out = ordered_sum(
-                terms
-                    .iter()
-                    .map(|&(j, c)| if j == 0 { c } else { c * f[j] }),
-            );
+        let mut y = [0.0; 126];
+        for &(n, start, len) in &self.by_length {
+            let terms = &self.terms[start..start + len];
+            // `c · 1` is `c` exactly, so the constant needs no branch.
+            let mut s = terms[0].1 * f[terms[0].0];
+            for &(j, c) in &terms[1..] {
+                s += c * f[j];
+            }
+            y[n] = s;
         }
-        y
+        std::array::from_fn(|e| std::array::from_fn(|col| y[9 * e + col]))
     }
 }
 

@@ -110,7 +110,11 @@ fn ordered_sum(start: Option<TokenStream>, terms: &[(f64, Option<TokenStream>)])
             (false, true) => out.extend(quote! { - #e }),
         }
     }
-    if out.is_empty() { quote! { 0.0 } } else { out }
+    if out.is_empty() {
+        quote! { 0.0 }
+    } else {
+        out
+    }
 }
 
 /// How many terms the generated right side of `chain` sums (the entries of `K` that are not
@@ -206,7 +210,9 @@ pub fn general6r_method(model: &RobotModel) -> TokenStream {
         return TokenStream::new();
     };
     let expr = prepared_expr(&prepared);
-    let names: Vec<Ident> = (0..6usize).map(|k| format_ident!("right_side_{}", k)).collect();
+    let names: Vec<Ident> = (0..6usize)
+        .map(|k| format_ident!("right_side_{}", k))
+        .collect();
     let fns = names
         .iter()
         .zip(&prepared.variants)
@@ -238,8 +244,14 @@ mod tests {
         let y = || Some(quote! { y });
         let s = |t: TokenStream| t.to_string();
         assert_eq!(s(ordered_sum(None, &[(1.0, x()), (-1.0, y())])), "x - y");
-        assert_eq!(s(ordered_sum(None, &[(-2.5, None), (3.0, y())])), "- 2.5 + 3.0 * y");
+        assert_eq!(
+            s(ordered_sum(None, &[(-2.5, None), (3.0, y())])),
+            "- 2.5 + 3.0 * y"
+        );
         assert_eq!(s(ordered_sum(None, &[])), "0.0");
-        assert_eq!(s(ordered_sum(Some(quote! { p }), &[(-0.5, x())])), "p - 0.5 * x");
+        assert_eq!(
+            s(ordered_sum(Some(quote! { p }), &[(-0.5, x())])),
+            "p - 0.5 * x"
+        );
     }
 }

@@ -36,6 +36,9 @@
 //! straight-line code with the robot's constants folded; the interpreter evaluates the same
 //! `K` as a matrix product. Both replace the 9 evaluations of the right half per pose.
 
+// Index loops over small matrices read like the formulas they implement.
+#![allow(clippy::needless_range_loop)]
+
 use crate::classify::{Family, classify};
 use crate::geometry::KinematicForm;
 use crate::model::RobotModel;
@@ -372,7 +375,8 @@ impl RightProgram {
             }
             s
         });
-        let z = std::array::from_fn(|i| ordered_sum(self.axis[i].iter().map(|&(j, c)| c * r[i][j])));
+        let z =
+            std::array::from_fn(|i| ordered_sum(self.axis[i].iter().map(|&(j, c)| c * r[i][j])));
         (pr, z)
     }
 
@@ -466,7 +470,13 @@ impl Chain {
 
     /// The right side's 14 functions at `(u1, u2)` (given by cosine and sine) for the reduced
     /// pose `(p', z)`.
-    pub fn right_cs(&self, pr: &V3, z: &V3, (c1, s1): (f64, f64), (c2, s2): (f64, f64)) -> [f64; 14] {
+    pub fn right_cs(
+        &self,
+        pr: &V3,
+        z: &V3,
+        (c1, s1): (f64, f64),
+        (c2, s2): (f64, f64),
+    ) -> [f64; 14] {
         let r1 = rot_cs(&self.h[0], c1, s1);
         let r2 = rot_cs(&self.h[1], c2, s2);
         let a = sub(&mtv(&r1, pr), &self.p[1]);
@@ -825,7 +835,10 @@ mod tests {
             for e in 0..14 {
                 for col in 0..9 {
                     let (a, b) = (grid[e][col], linear[e][col]);
-                    assert!((a - b).abs() < 1e-12 * (1.0 + a.abs()), "{seed} {e} {col}: {a} {b}");
+                    assert!(
+                        (a - b).abs() < 1e-12 * (1.0 + a.abs()),
+                        "{seed} {e} {col}: {a} {b}"
+                    );
                 }
             }
             for (u1, u2) in [(0.4, -2.2), (1.9, 0.8), (-3.0, 2.7)] {

@@ -21,10 +21,10 @@ use std::time::{Duration, Instant};
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use kinematics::Kinematics;
-use kinematics::schema::general6r::Prepared6r;
 use kinematics::ik::general6r::General6r;
 use kinematics::ik::geometric::{self, KinematicForm};
 use kinematics::schema::classify::classify;
+use kinematics::schema::general6r::Prepared6r;
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
@@ -179,8 +179,18 @@ fn bench_generated(c: &mut Criterion) {
                 interpreted.fk(&u)
             })
             .collect();
-        per_pose(&mut group, &format!("{name}/generated"), generated, &targets);
-        per_pose(&mut group, &format!("{name}/interpreted"), &interpreted, &targets);
+        per_pose(
+            &mut group,
+            &format!("{name}/generated"),
+            generated,
+            &targets,
+        );
+        per_pose(
+            &mut group,
+            &format!("{name}/interpreted"),
+            &interpreted,
+            &targets,
+        );
         // The right-side coefficients of the forward variant alone.
         group.bench_function(format!("{name}/right-side/generated"), |b| {
             b.iter(|| {

@@ -26,11 +26,8 @@ use std::f64::consts::PI;
 pub struct GeneralRandom;
 
 fn cases() -> Vec<(&'static str, &'static dyn Kinematics, DhRobot)> {
-    let random = DhRobot::from_toml(
-        GeneralRandom::TOML_SOURCE,
-        "data/general6r-random.toml",
-    )
-    .expect("valid robot file");
+    let random = DhRobot::from_toml(GeneralRandom::TOML_SOURCE, "data/general6r-random.toml")
+        .expect("valid robot file");
     let crx = DhRobot::from_model(robots::FanucCrx10ia.model().clone());
     vec![
         ("general6r-random", &GeneralRandom, random),
@@ -47,7 +44,9 @@ fn random_pose(solver: &General6r, rng: &mut rand::rngs::StdRng) -> ([[f64; 3]; 
 fn the_generated_solver_is_used_and_the_robot_has_no_closed_form() {
     for (name, generated, interpreted) in cases() {
         let g = generated.general6r().expect("generated general 6R solver");
-        let i = interpreted.general6r().expect("interpreter's general 6R solver");
+        let i = interpreted
+            .general6r()
+            .expect("interpreter's general 6R solver");
         assert!(g.is_generated(), "{name}");
         assert!(!i.is_generated(), "{name}");
         assert!(generated.geometric_plan().is_none(), "{name}");
@@ -61,8 +60,16 @@ fn left_sides_agree_to_rounding() {
         let i = interpreted.general6r().unwrap();
         for k in 0..6 {
             let (lg, li) = (g.left_side(k).unwrap(), i.left_side(k).unwrap());
-            for (a, b) in lg.iter().flatten().flatten().zip(li.iter().flatten().flatten()) {
-                assert!((a - b).abs() <= 1e-15 * (1.0 + b.abs()), "{name} variant {k}: {a} {b}");
+            for (a, b) in lg
+                .iter()
+                .flatten()
+                .flatten()
+                .zip(li.iter().flatten().flatten())
+            {
+                assert!(
+                    (a - b).abs() <= 1e-15 * (1.0 + b.abs()),
+                    "{name} variant {k}: {a} {b}"
+                );
             }
         }
         assert!(g.left_side(6).is_none());
@@ -82,7 +89,10 @@ fn right_sides_agree_with_the_interpreter_and_the_grid_evaluation() {
             for (k, variant) in prepared.variants.iter().enumerate() {
                 let yg = g.right_side(k, &r, &p).unwrap();
                 let yi = i.right_side(k, &r, &p).unwrap();
-                assert_eq!(yg, yi, "{name} variant {k}: generated and interpreted Y differ");
+                assert_eq!(
+                    yg, yi,
+                    "{name} variant {k}: generated and interpreted Y differ"
+                );
                 // The variant's own target: scaled, and T⁻¹ for the reversed chain.
                 let ps = p.map(|v| v / prepared.scale);
                 let (rv, pv) = if variant.reversed {

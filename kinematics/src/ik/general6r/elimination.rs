@@ -48,7 +48,7 @@
 // The chain algebra is shared with the derive macro: the same code prepares a robot at
 // compile time (kinematics-codegen) and at load time (here).
 pub(crate) use kinematics_schema::general6r::{
-    Chain, LeftSide, M3, RightProgram, V3, add, cross, dot, monomials, mm, mtm, mv, rot, sub,
+    Chain, LeftSide, M3, RightProgram, V3, add, cross, dot, mm, monomials, mtm, mv, rot, sub,
     transpose,
 };
 

@@ -1,5 +1,6 @@
-//! Every real inverse-kinematics solution of a general 6R chain, prepared numerically at load
-//! time and solved per pose by one eigenvalue problem, with a statement of completeness.
+//! Every real inverse-kinematics solution of a general 6R chain, prepared once (at compile
+//! time by `#[derive(Robot)]`, at load time by the interpreter) and solved per pose by one
+//! eigenvalue problem, with a statement of completeness.
 //!
 //! # Method
 //!
@@ -9,11 +10,18 @@
 //! was chosen because its equations are bilinear in each joint's `(cos, sin)`, so every
 //! coefficient is obtained *exactly* (to rounding) from a few evaluations of the chain's
 //! kinematics on a `{0, π/2, π}` grid: no symbolic algebra, and the same code serves any
-//! 6R chain. The pose-independent half (joints 3, 4, 5) is computed once in
-//! [`General6r::new`]; per pose, 9 evaluations of the joints-1-2 half, a 14×8 column-pivoted
-//! QR (the elimination of the right-hand monomials), one 12×12 LU, the eigenvalues of a 24×24
-//! matrix (Hessenberg reduction and Francis QR, hand-written on fixed arrays: [`eigen`]) and,
-//! per real root, a 12×12 column-pivoted QR (the null vector) and a Newton polish.
+//! 6R chain. Everything that does not depend on the pose is prepared once by
+//! [`kinematics_schema::general6r`] (the same code at compile time and at load time): the six
+//! chain variants (below), their left-side matrices (joints 3, 4, 5) and the right side
+//! (joints 1, 2) as a linear map `K` of the pose's own 14 functions. Per pose: the right-side
+//! coefficients `Y = K F` (generated straight-line code for a derived robot,
+//! [`General6r::from_generated`]; the same operations run from data by the interpreter,
+//! [`General6r::from_prepared`]: both give the same bits), a 14×8 column-pivoted QR (the
+//! elimination of the right-hand monomials), one 12×12 LU, the eigenvalues of a 24×24 matrix
+//! (Hessenberg reduction and Francis QR, hand-written on fixed arrays: [`eigen`]) and, per
+//! real root, a 12×12 column-pivoted QR (the null vector) and a Newton polish. Still done at
+//! first use, also for a derived robot: the deflation subspaces (`eigen::Deflation`) and the
+//! check of which exact variants have an identically singular pencil.
 //!
 //! Per pose:
 //! 1. the roots `t` of `det M(t)` are the eigenvalues of the 24×24 companion matrix
@@ -82,6 +90,11 @@
 //! `M(t)` at the real roots (12×12 column-pivoted QR each) 20 %, the Newton polish 8 %, the
 //! Hessenberg reduction 5 %. The FANUC CRX-10iA (special geometry: the two perturbed
 //! variants, more candidate roots) costs about 5 times a generic chain.
+//!
+//! Generated against interpreted, one criterion run (group `general6r-generated`, 64 poses,
+//! load average about 6): generic arm `tests/data/general6r-random.toml` median 32.5 µs
+//! against 33.0 µs per pose; the right-side step alone 0.11 µs (generated) against 0.31 µs
+//! (interpreted program) and 0.17 µs (the 9-point grid evaluation it replaces).
 
 // Index loops over small matrices read like the formulas they implement.
 #![allow(clippy::needless_range_loop)]

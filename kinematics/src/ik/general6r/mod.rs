@@ -535,16 +535,7 @@ impl General6r {
         let y = self.right_coefficients(prep, r, p);
         let elim = right_elimination(&y);
         let n = &elim.rows;
-        // P'(u3): the constant right column moves to the left.
-        let mut pk = prep.left.p;
-        for (row, yrow) in pk[0].iter_mut().zip(&y) {
-            row[0] -= yrow[0];
-        }
-        let s: [[[f64; 9]; 6]; 3] = std::array::from_fn(|k| {
-            std::array::from_fn(|i| {
-                std::array::from_fn(|col| (0..14).map(|e| n[i][e] * pk[k][e][col]).sum())
-            })
-        });
+        let s = project(n, &prep.left, &y);
         // Offset φ: pick the best-conditioned leading matrix.
         let mut best: Option<(f64, Pencil, Option<eigen::Lu<12>>, f64)> = None;
         for &phi in &OFFSETS {
@@ -780,6 +771,32 @@ fn candidate_vectors(null: &eigen::NullSpace) -> Vec<[f64; 12]> {
         out.push(std::array::from_fn(|k| c[0] * w[0][k] + c[1] * w[1][k]));
     }
     out
+}
+
+/// `Σ(u3) = N P'(u3)` (6×9 for each of `P0', Pc, Ps`): the six rows `n` of the left null
+/// space of the right-hand block applied to the left side, where `P0'` is `P0` with the
+/// constant right column `y[·][0]` moved to the left. Accumulated over the 14 equations in
+/// order, row by row, so that the inner loop runs over the 9 contiguous monomials.
+#[inline(never)]
+fn project(n: &[[f64; 14]; 6], left: &LeftSide, y: &[[f64; 9]; 14]) -> [[[f64; 9]; 6]; 3] {
+    let mut s = [[[0.0; 9]; 6]; 3];
+    for k in 0..3 {
+        for i in 0..6 {
+            let out = &mut s[k][i];
+            for e in 0..14 {
+                let w = n[i][e];
+                let row = &left.p[k][e];
+                for col in 0..9 {
+                    out[col] += w * row[col];
+                }
+                if k == 0 {
+                    // P0'[e][0] = P0[e][0] − y[e][0].
+                    out[0] -= w * y[e][0];
+                }
+            }
+        }
+    }
+    s
 }
 
 /// `A, B, C` (12×12, row-major) of `M(t) = A t² + B t + C`.

@@ -52,9 +52,9 @@ fn main() {
     for _ in 0..reps {
         for (i, p) in poses.iter().enumerate() {
             total += match which.as_str() {
-                "puma-ours" => robots::Puma560::ik_all(black_box(p)).map_or(0, |s| s.len()),
-                "opw-ours" => OpwKr6R700::ik_all(black_box(p)).map_or(0, |s| s.len()),
-                "ur-ours" => robots::Ur5e::ik_all(black_box(p)).map_or(0, |s| s.len()),
+                "puma-ours" => puma_ours(p),
+                "opw-ours" => opw_ours(p),
+                "ur-ours" => ur_ours(p),
                 "puma-ikgeo" | "opw-ikgeo" => {
                     spherical_two_parallel(&geo[i].0, &geo[i].1, &kin).0.len()
                 }
@@ -74,4 +74,22 @@ fn main() {
         }
     }
     println!("{which}: {total} solutions in {reps} x 1024 poses");
+}
+
+// One out-of-line function per robot: inlined side by side into `main`, the identical code of
+// two robots of one family gets merged into one copy reading the constants through a pointer,
+// which the benchmarks (one instantiation per robot) never do.
+#[inline(never)]
+fn puma_ours(p: &Matrix4<f64>) -> usize {
+    robots::Puma560::ik_all(black_box(p)).map_or(0, |s| s.len())
+}
+
+#[inline(never)]
+fn opw_ours(p: &Matrix4<f64>) -> usize {
+    OpwKr6R700::ik_all(black_box(p)).map_or(0, |s| s.len())
+}
+
+#[inline(never)]
+fn ur_ours(p: &Matrix4<f64>) -> usize {
+    robots::Ur5e::ik_all(black_box(p)).map_or(0, |s| s.len())
 }

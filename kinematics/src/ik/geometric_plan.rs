@@ -119,16 +119,21 @@ pub fn solve_joints_for<F: FamilySolver>(
         r = rt;
     }
     let r06 = geometric::r06_of(&plan.form, &r);
+    let mut out = JointSolutions::empty(reversed, geometric::Continua::default());
+    // The sink is a few pointers and flags, so it lives in registers once `fill` is inlined
+    // and the plan pointer stays a known constant (the solutions, indexed at run time, stay
+    // in memory: held in the sink, they would take the plan pointer there with them).
     let mut sink = Verifier {
         plan,
         target: pose,
         fk: &fk,
         jacobian: &jacobian,
-        out: JointSolutions::empty(reversed, geometric::Continua::default()),
+        reversed,
+        out: &mut out,
         double_root: false,
     };
     F::fill(&plan.form, &r06, &p, &mut sink);
-    Ok(sink.out)
+    Ok(out)
 }
 
 /// The plan driver's [`Sink`]: maps each candidate to joint values, checks it with the
@@ -138,7 +143,9 @@ struct Verifier<'a, Fk, Jac> {
     target: &'a ValidPose,
     fk: &'a Fk,
     jacobian: &'a Jac,
-    out: JointSolutions,
+    /// Whether the plan's family is reversed (the motion order is backwards).
+    reversed: bool,
+    out: &'a mut JointSolutions,
     double_root: bool,
 }
 
@@ -156,8 +163,17 @@ where
     fn push(&mut self, u: [f64; 6], trig: [geometric::subproblem::Angle; 6]) {
         let plan = self.plan;
         let q = plan.joints(&u);
-        let mut cs = trig.map(|a| [a.cos, a.sin]);
-        if self.out.plan_reversed {
+        // Spelled out: `map` goes through an out-of-line `try_map` and a copy per candidate.
+        let [t0, t1, t2, t3, t4, t5] = trig;
+        let mut cs = [
+            [t0.cos, t0.sin],
+            [t1.cos, t1.sin],
+            [t2.cos, t2.sin],
+            [t3.cos, t3.sin],
+            [t4.cos, t4.sin],
+            [t5.cos, t5.sin],
+        ];
+        if self.reversed {
             cs.reverse();
         }
         let t = (self.fk)(&q, &cs);
@@ -169,8 +185,10 @@ where
             self.out.rejected += 1;
             return;
         };
-        let out = &mut self.out;
-        if out.len < geometric::CAPACITY && !out.as_slice().iter().any(|o| same(o, &q)) {
+        let out = &mut *self.out;
+        // `out.q[..out.len]`, not `as_slice`: nothing here may take the sink's address, or the
+        // plan (a `const` in generated code) is read through memory instead of folded.
+        if out.len < geometric::CAPACITY && !out.q[..out.len].iter().any(|o| same(o, &q)) {
             out.q[out.len] = q;
             out.len += 1;
         }
@@ -475,16 +493,19 @@ impl JointSolutions {
     }
 
     /// The verified joint vectors (radians; angles as the solver wrapped them).
+    #[inline]
     pub fn as_slice(&self) -> &[[f64; 6]] {
         &self.q[..self.len]
     }
 
     /// Number of verified solutions.
+    #[inline]
     pub fn len(&self) -> usize {
         self.len
     }
 
     /// Whether no solution was found.
+    #[inline]
     pub fn is_empty(&self) -> bool {
         self.len == 0
     }
@@ -492,6 +513,7 @@ impl JointSolutions {
     /// How many candidates did not close FK even after Newton polishing: the solvers' tangent
     /// (double-root) and least-squares answers for a pose just outside the workspace, which are
     /// not solutions. Kept for diagnostics.
+    #[inline]
     pub fn rejected(&self) -> usize {
         self.rejected
     }

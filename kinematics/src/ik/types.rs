@@ -222,11 +222,15 @@ impl ValidPose {
     /// [`ROTATION_TOLERANCE`] ([`IkError::NotARotation`]).
     #[inline]
     pub fn new(pose: &Matrix4<f64>) -> Result<ValidPose, IkError> {
-        for row in 0..4 {
-            for col in 0..4 {
-                let value = pose[(row, col)];
-                if !value.is_finite() {
-                    return Err(IkError::NonFinitePose { row, col, value });
+        // `x − x` is 0 for a finite entry and NaN for ±∞ or NaN: one test on the usual path;
+        // the first offending entry (row-major) is looked up only for the error.
+        if pose.iter().map(|x| x - x).sum::<f64>().is_nan() {
+            for row in 0..4 {
+                for col in 0..4 {
+                    let value = pose[(row, col)];
+                    if !value.is_finite() {
+                        return Err(IkError::NonFinitePose { row, col, value });
+                    }
                 }
             }
         }
@@ -234,12 +238,24 @@ impl ValidPose {
         if last != [0.0, 0.0, 0.0, 1.0] {
             return Err(IkError::NotHomogeneous(last));
         }
-        let r: [[f64; 3]; 3] = core::array::from_fn(|i| core::array::from_fn(|j| pose[(i, j)]));
+        let r = [
+            [pose[(0, 0)], pose[(0, 1)], pose[(0, 2)]],
+            [pose[(1, 0)], pose[(1, 1)], pose[(1, 2)]],
+            [pose[(2, 0)], pose[(2, 1)], pose[(2, 2)]],
+        ];
         let p = [pose[(0, 3)], pose[(1, 3)], pose[(2, 3)]];
+        // RᵀR is symmetric (bit for bit: the products commute, the sums run in one order), so
+        // six entries are computed and read in the full 3×3 order.
+        let gram = |i: usize, j: usize| r[0][i] * r[0][j] + r[1][i] * r[1][j] + r[2][i] * r[2][j];
+        let upper = [
+            [gram(0, 0), gram(0, 1), gram(0, 2)],
+            [0.0, gram(1, 1), gram(1, 2)],
+            [0.0, 0.0, gram(2, 2)],
+        ];
         let (mut sq, mut max) = (0.0f64, 0.0f64);
         for i in 0..3 {
             for j in 0..3 {
-                let g = r[0][i] * r[0][j] + r[1][i] * r[1][j] + r[2][i] * r[2][j];
+                let g = upper[i.min(j)][i.max(j)];
                 let e = g - if i == j { 1.0 } else { 0.0 };
                 sq += e * e;
                 max = max.max(e.abs());

@@ -5,7 +5,7 @@
 //! `p_w = p_0T − R_06 p6t − p01 = R01 (p12 + R12 (p23 + R23 p34))`.
 
 use super::polynomial;
-use super::subproblem::{self, Angle, Quality, Roots, sp1_angle, sp2, sp3, sp4};
+use super::subproblem::{self, Angle, Quality, Roots, sp1_angle, sp2, sp3_squared, sp4};
 use super::vec3::{M3, V3, add, dot, mul_mv, neg, norm, norm2, rotate, sub};
 use super::{
     Continuum, FamilySolver, GeometricError, KinematicForm, Sink, SolutionSet, WristTarget,
@@ -98,7 +98,7 @@ impl FamilySolver for SphericalTwoParallel {
         for &q1 in q1s.as_slice() {
             let q1_rad = q1.radians();
             let v = sub(rotate(h[0], q1.cos, -q1.sin, pw), pp[1]);
-            let q3s = sp3(pp[3], neg(pp[2]), h[2], norm(v));
+            let q3s = sp3_squared(pp[3], neg(pp[2]), h[2], norm2(v));
             if !admit(&q3s, set, Continuum::Elbow, 0b11_1110) {
                 continue;
             }
@@ -157,7 +157,7 @@ impl FamilySolver for SphericalTwoIntersecting {
         let pp = &form.p;
         let pw = wrist_point(form, r06, p);
         let target = WristTarget::new(form, r06, pw);
-        let q3s = sp3(pp[3], neg(pp[2]), h[2], norm(pw));
+        let q3s = sp3_squared(pp[3], neg(pp[2]), h[2], norm2(pw));
         if !admit(&q3s, set, Continuum::Elbow, 0b11_1110) {
             return;
         }

@@ -148,15 +148,17 @@ pub fn atan2(y: f64, x: f64) -> f64 {
     let ay = y.abs();
     let swap = ay > ax;
     let (num, den) = if swap { (ax, ay) } else { (ay, ax) };
-    if !(den > 0.0 && den < f64::INFINITY) {
-        return y.atan2(x);
-    }
     // num/den is in [0, 1]; pick the quarter by comparing num with tan(kπ/16) · den.
     let k = usize::from(num > 0.198912367379658 * den)
         + usize::from(num > 0.41421356237309503 * den)
         + usize::from(num > 0.6681786379192989 * den);
     let c = C[k];
     let u = (num - c * den) / (den + c * num);
+    // Both zero (0/0), an infinite entry (∞/∞, as c > 0) or a NaN make `u` NaN: one test
+    // instead of classifying `den` (which compiles to a dozen integer instructions).
+    if u.is_nan() {
+        return y.atan2(x);
+    }
     let z = u * u;
     let poly = -1.0 / 3.0
         + z * (1.0 / 5.0
@@ -397,16 +399,23 @@ pub fn sp4(h: V3, p: V3, k: V3, d: f64) -> Roots {
 /// unit vector. Outcomes as for [`sp4`]; a continuum when `p1` or `p2` lies on the axis.
 #[inline(always)]
 pub fn sp3(p1: V3, p2: V3, k: V3, d: f64) -> Roots {
+    sp3_squared(p1, p2, k, d * d)
+}
+
+/// [`sp3`] given `d²` (the solvers have the squared distance: no square root and squaring
+/// back on their critical path).
+#[inline(always)]
+pub(crate) fn sp3_squared(p1: V3, p2: V3, k: V3, d2: f64) -> Roots {
     let s1 = norm2(p1);
     let s2 = norm2(p2);
     // ‖rot p1 − p2‖² = ‖p1‖² + ‖p2‖² − 2 p2ᵀ rot p1: subproblem 4 with h = p2, p = p1.
-    let dd = 0.5 * (s1 + s2 - d * d);
+    let dd = 0.5 * (s1 + s2 - d2);
     let kp = dot(k, p1);
     let hk = dot(p2, k);
     let a = dot(p2, p1) - hk * kp;
     let b = dot(p2, cross(k, p1));
     let rhs = dd - hk * kp;
-    trig_linear(a, b, rhs, 0.5 * (s1 + s2 + d * d))
+    trig_linear(a, b, rhs, 0.5 * (s1 + s2 + d2))
 }
 
 /// Subproblem 2: every pair `(θ1, θ2)` with `rot(k1, θ1) p1 = rot(k2, θ2) p2`, `k1`, `k2` unit

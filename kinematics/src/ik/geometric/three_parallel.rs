@@ -2,8 +2,8 @@
 //! the UR, Techman, Doosan, Kinova Link, Standard Bots and Dobot family.
 
 use super::spherical::admit;
-use super::subproblem::{self, Angle, Quality, sp1_angle, sp3, sp4, trig_linear};
-use super::vec3::{M3, V3, add, cross, dot, mul_mtv, mul_mv, neg, norm, norm2, rotate, sub};
+use super::subproblem::{self, Angle, Quality, sp1_angle, sp3_squared, sp4, trig_linear};
+use super::vec3::{M3, V3, add, cross, dot, mul_mtv, mul_mv, neg, norm2, rotate, sub};
 use super::{
     Continuum, FamilySolver, GeometricError, KinematicForm, Sink, SolutionSet, check_form,
     distinct, parallel,
@@ -211,7 +211,7 @@ fn planar(
         }
     }
     let dv = sub(b, rotate(h[1], th14.cos, th14.sin, pp[4]));
-    let q3s = sp3(pp[3], neg(pp[2]), h[2], norm(dv));
+    let q3s = sp3_squared(pp[3], neg(pp[2]), h[2], norm2(dv));
     if !admit(&q3s, set, Continuum::Elbow, 0b00_1110) {
         return;
     }

@@ -13,7 +13,7 @@ use nalgebra::{Matrix3, Matrix4, Vector3};
 use crate::ik::arm::ArmGeometry;
 use crate::ik::structure::ik_structure;
 use crate::ik::types::inverse_rigid;
-use crate::ik::types::{IkError, Method, Solution, rotation, translation, validate_pose, verify};
+use crate::ik::types::{IkError, Method, Solution, ValidPose, rotation, translation, verify};
 use crate::ik::wrist::{
     DUJ_SINGULAR_C5C6, OffsetClass, WristGeometry, duj_c5c6, duj_from_offset, duj_inverse,
     duj_offset,
@@ -66,7 +66,15 @@ pub fn cartesian_duj(
     robot: &dyn Kinematics,
     pose: &Matrix4<f64>,
 ) -> Result<Vec<Solution>, IkError> {
-    validate_pose(pose)?;
+    cartesian_duj_valid(robot, &ValidPose::new(pose)?)
+}
+
+/// [`cartesian_duj`] for a pose checked once at the boundary ([`ValidPose`]).
+pub(crate) fn cartesian_duj_valid(
+    robot: &dyn Kinematics,
+    valid: &ValidPose,
+) -> Result<Vec<Solution>, IkError> {
+    let pose = &valid.matrix();
     let arm = ArmGeometry::from_robot(robot)?;
     if arm.solver() != crate::model::ArmSolver::Cartesian {
         return Err(IkError::Unsupported(format!(
@@ -119,7 +127,15 @@ pub fn cylindrical2_duj(
     robot: &dyn Kinematics,
     pose: &Matrix4<f64>,
 ) -> Result<Vec<Solution>, IkError> {
-    validate_pose(pose)?;
+    cylindrical2_duj_valid(robot, &ValidPose::new(pose)?)
+}
+
+/// [`cylindrical2_duj`] for a pose checked once at the boundary ([`ValidPose`]).
+pub(crate) fn cylindrical2_duj_valid(
+    robot: &dyn Kinematics,
+    valid: &ValidPose,
+) -> Result<Vec<Solution>, IkError> {
+    let pose = &valid.matrix();
     let arm = ArmGeometry::from_robot(robot)?;
     if arm.solver() != crate::model::ArmSolver::Cylindrical2 {
         return Err(IkError::Unsupported(format!(
@@ -209,7 +225,15 @@ pub fn decoupling_offset(wrist: &WristGeometry) -> Option<Vector3<f64>> {
 /// [`IkError::Unreachable`] / [`IkError::Singular`] from the arm (every branch out of reach,
 /// wrist centre on the first axis) or the DUJ wrist.
 pub fn decoupled(robot: &dyn Kinematics, pose: &Matrix4<f64>) -> Result<Vec<Solution>, IkError> {
-    validate_pose(pose)?;
+    decoupled_valid(robot, &ValidPose::new(pose)?)
+}
+
+/// [`decoupled`] for a pose checked once at the boundary ([`ValidPose`]).
+pub(crate) fn decoupled_valid(
+    robot: &dyn Kinematics,
+    valid: &ValidPose,
+) -> Result<Vec<Solution>, IkError> {
+    let pose = &valid.matrix();
     let arm = ArmGeometry::from_robot(robot)?;
     let wrist = WristGeometry::from_robot(robot)?;
     let c = decoupling_offset(&wrist).ok_or_else(|| {
@@ -276,12 +300,22 @@ pub fn bare_duj_wrist(robot: &dyn Kinematics) -> Option<([usize; 3], f64)> {
 /// fixes the wrist up to its four solutions (ERRATA), and the hand position `P = L·u` fixes the
 /// offset direction `u`, hence the two of them with that offset ([`duj_from_offset`], exact at
 /// θ5 = ±90°). With `L = 0` the position must be the origin and all four solve the pose
-/// ([`duj_inverse`]). Errors: [`IkError::Unreachable`] when `|P| ≠ L`;
-/// [`IkError::Singular`] at θ6 = ±90° (with `L = 0`: at `c5 c6 = 0`), where θ5 (or θ4) is free.
+/// ([`duj_inverse`]). Errors: a bad pose; [`IkError::Unreachable`] when `|P| ≠ L`;
+/// [`IkError::Singular`] at θ6 = ±90° (with `L = 0`: at `c5 c6 = 0`), where θ5 (or θ4) is
+/// free.
 pub fn duj_wrist_alone(
     robot: &dyn Kinematics,
     pose: &Matrix4<f64>,
 ) -> Result<Vec<Solution>, IkError> {
+    duj_wrist_alone_valid(robot, &ValidPose::new(pose)?)
+}
+
+/// [`duj_wrist_alone`] for a pose checked once at the boundary ([`ValidPose`]).
+pub(crate) fn duj_wrist_alone_valid(
+    robot: &dyn Kinematics,
+    valid: &ValidPose,
+) -> Result<Vec<Solution>, IkError> {
+    let pose = &valid.matrix();
     let Some((joints, l)) = bare_duj_wrist(robot) else {
         return Err(IkError::Unsupported(format!(
             "{} is not the DUJ wrist alone",

@@ -167,7 +167,7 @@ use crate::ik::set::sort_lexicographic;
 use crate::ik::structure::{ArmLengths, IkStructure, WristStructure, ik_structure};
 use crate::ik::types::inverse_rigid;
 use crate::ik::types::{
-    Completeness, IkError, Method, Solution, rotation, translation, validate_pose, verify,
+    Completeness, IkError, Method, Solution, ValidPose, rotation, translation, verify,
 };
 use crate::ik::wrist::WristGeometry;
 use crate::interpreter::fixed_matrix;
@@ -2026,7 +2026,7 @@ fn articulated(
 /// the robot on every call; hold a [`CompleteSolver`] to solve many poses.
 ///
 /// An empty [`CompleteSolve::solutions`] means no real solution exists (with `certified`, a
-/// proof). Errors: a bad pose ([`validate_pose`]); [`IkError::Unsupported`] for robots
+/// proof). Errors: a bad pose ([`ValidPose::new`]); [`IkError::Unsupported`] for robots
 /// without an `[ik]` section, with an arm the reduction does not cover (an offset wrist on a
 /// PUMA arm), or whose forearm chain does not match the named reference geometry.
 pub fn solve_all_detailed(
@@ -2055,7 +2055,16 @@ impl CompleteSolver<'_> {
         target: &Matrix4<f64>,
         known: [bool; 4],
     ) -> Result<CompleteSolve, IkError> {
-        self.solve_domain(target, known, true)
+        self.solve_domain(&ValidPose::new(target)?, known, true)
+    }
+
+    /// [`CompleteSolver::solve_except`] for a pose checked once at the boundary.
+    pub(crate) fn solve_except_valid(
+        &self,
+        valid: &ValidPose,
+        known: [bool; 4],
+    ) -> Result<CompleteSolve, IkError> {
+        self.solve_domain(valid, known, true)
     }
 
     /// [`CompleteSolver::solve`] over the whole articulated search domain (every θ1 arc
@@ -2063,20 +2072,20 @@ impl CompleteSolver<'_> {
     /// reachable elbows ([`CompleteSolver::solve`] uses them). Slower; kept as an independent
     /// check of the restricted domain.
     pub fn solve_full_domain(&self, target: &Matrix4<f64>) -> Result<CompleteSolve, IkError> {
-        self.solve_domain(target, [false; 4], false)
+        self.solve_domain(&ValidPose::new(target)?, [false; 4], false)
     }
 
     fn solve_domain(
         &self,
-        target: &Matrix4<f64>,
+        valid: &ValidPose,
         known: [bool; 4],
         restrict: bool,
     ) -> Result<CompleteSolve, IkError> {
+        let target = &valid.matrix();
         let skip = known
             .iter()
             .enumerate()
             .fold(0u8, |m, (b, &k)| if k { m | (1 << b) } else { m });
-        validate_pose(target)?;
         let robot = self.robot;
         let setup = self.setup(target);
         let mut stats = CompleteSolve {
@@ -2203,7 +2212,15 @@ pub fn fast_path_certificate(
 impl CompleteSolver<'_> {
     /// [`fast_path_certificate`] for the prepared robot (about 0.1 µs: no FK, no set-up).
     pub fn certificate(&self, target: &Matrix4<f64>) -> Result<FastPathCertificate, IkError> {
-        validate_pose(target)?;
+        self.certificate_valid(&ValidPose::new(target)?)
+    }
+
+    /// [`CompleteSolver::certificate`] for a pose checked once at the boundary.
+    pub(crate) fn certificate_valid(
+        &self,
+        valid: &ValidPose,
+    ) -> Result<FastPathCertificate, IkError> {
+        let target = &valid.matrix();
         let robot = self.robot;
         let setup = self.setup(target);
         let (p, y, l) = (setup.p, setup.y, setup.l);
@@ -2395,7 +2412,15 @@ impl CompleteSolver<'_> {
         &self,
         target: &Matrix4<f64>,
     ) -> Result<Option<[BranchStatus; 4]>, IkError> {
-        validate_pose(target)?;
+        self.articulated_certificate_valid(&ValidPose::new(target)?)
+    }
+
+    /// [`CompleteSolver::articulated_certificate`] for a pose checked once at the boundary.
+    pub(crate) fn articulated_certificate_valid(
+        &self,
+        valid: &ValidPose,
+    ) -> Result<Option<[BranchStatus; 4]>, IkError> {
+        let target = &valid.matrix();
         let ArmLengths::Articulated { l1, l2, l3 } = self.structure.arm.lengths else {
             return Ok(None);
         };

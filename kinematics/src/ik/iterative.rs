@@ -79,7 +79,7 @@ use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 
 use crate::ik::arm::ArmGeometry;
 use crate::ik::types::{
-    IkError, Method, Solution, rotation, rotation_angle_between, translation, validate_pose, verify,
+    IkError, Method, Solution, ValidPose, rotation, rotation_angle_between, translation, verify,
 };
 use crate::ik::wrist::{OffsetClass, WristGeometry, WristSolution};
 use crate::robot::Kinematics;
@@ -304,7 +304,7 @@ fn split(t: &Matrix4<f64>) -> (Matrix3<f64>, Vector3<f64>) {
 /// Runs the iterative method on every (arm branch, offset class) of `robot` for `pose`
 /// (`T_base_last`, metres), with the robot's own `[ik]` arm and wrist.
 ///
-/// Errors: a bad pose ([`validate_pose`]), or [`IkError::Unsupported`] if the robot has no
+/// Errors: a bad pose ([`ValidPose::new`]), or [`IkError::Unsupported`] if the robot has no
 /// (valid) `[ik]` structure. Failed branches are not errors: see each trace's outcome.
 pub fn iterate(
     robot: &dyn Kinematics,
@@ -314,6 +314,17 @@ pub fn iterate(
     let arm = ArmGeometry::from_robot(robot)?;
     let wrist = WristGeometry::from_robot(robot)?;
     iterate_with(robot, &arm, &wrist, pose, opts)
+}
+
+/// [`iterate`] for a pose checked once at the boundary ([`ValidPose`]).
+pub(crate) fn iterate_valid(
+    robot: &dyn Kinematics,
+    valid: &ValidPose,
+    opts: &IterativeOptions,
+) -> Result<IterativeResult, IkError> {
+    let arm = ArmGeometry::from_robot(robot)?;
+    let wrist = WristGeometry::from_robot(robot)?;
+    iterate_with_valid(robot, &arm, &wrist, valid, opts)
 }
 
 /// [`iterate`] with explicit arm and wrist solvers (any [`ArmInverse`] / [`WristInverse`]).
@@ -328,7 +339,22 @@ where
     A: ArmInverse + ?Sized,
     W: WristInverse + ?Sized,
 {
-    validate_pose(pose)?;
+    iterate_with_valid(robot, arm, wrist, &ValidPose::new(pose)?, opts)
+}
+
+/// [`iterate_with`] for a pose checked once at the boundary ([`ValidPose`]).
+pub(crate) fn iterate_with_valid<A, W>(
+    robot: &dyn Kinematics,
+    arm: &A,
+    wrist: &W,
+    valid: &ValidPose,
+    opts: &IterativeOptions,
+) -> Result<IterativeResult, IkError>
+where
+    A: ArmInverse + ?Sized,
+    W: WristInverse + ?Sized,
+{
+    let pose = &valid.matrix();
     check_options(opts)?;
     let mut traces = Vec::with_capacity(arm.branch_count() * wrist.classes().len());
     for branch in 0..arm.branch_count() {

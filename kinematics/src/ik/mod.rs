@@ -8,6 +8,7 @@
 pub mod arm;
 pub mod closed_form;
 pub mod complete;
+mod family;
 pub mod general6r;
 pub mod geometric;
 pub mod geometric_plan;
@@ -27,5 +28,6 @@ pub use types::*;
 // Layers, bottom up: `types` (poses, solutions, errors; `ValidPose` checked once at the
 // boundary) → `set` (dedupe, sort, limits, nearest: no solver imports) → the solver families
 // (`geometric` behind `geometric::FamilySolver`, `closed_form`, `iterative`, `complete`,
-// `numeric`, `general6r`) → the drivers (`geometric_plan`, `solver`) → `solutions` (branch
-// labels, trajectory following, which re-solve).
+// `numeric`, `general6r`), each behind one `family::IkFamily` for the driver → the drivers
+// (`geometric_plan`, `solver`: validate once, select the family by structure) → `solutions`
+// (branch labels, trajectory following, which re-solve).

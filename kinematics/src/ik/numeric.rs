@@ -56,8 +56,8 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Matrix4, Vector3, Vector6};
 
 use crate::ik::types::{
-    IkError, Method, Solution, rotation, rotation_angle_between, translation, validate_pose,
-    verify, wrap_angle,
+    IkError, Method, Solution, ValidPose, rotation, rotation_angle_between, translation, verify,
+    wrap_angle,
 };
 use crate::model::JointKind;
 use crate::robot::Kinematics;
@@ -101,6 +101,15 @@ impl Default for NumericOptions {
 }
 
 impl NumericOptions {
+    /// The defaults with [`NumericOptions::respect_limits`] off: what the IK driver searches
+    /// with (unconstrained, limits flagged afterwards, [`crate::ik::limits`]).
+    pub(crate) fn unconstrained() -> Self {
+        NumericOptions {
+            respect_limits: false,
+            ..NumericOptions::default()
+        }
+    }
+
     fn check(&self) -> Result<(), IkError> {
         let positive = [
             ("position_tolerance", self.position_tolerance),
@@ -267,7 +276,7 @@ fn dls_step(
 /// verified through forward kinematics ([`verify`], method [`Method::Numeric`],
 /// `iterations` = LM iterations used).
 ///
-/// Errors: a bad pose ([`validate_pose`]), a bad seed ([`IkError::Joints`]), invalid options
+/// Errors: a bad pose ([`ValidPose::new`]), a bad seed ([`IkError::Joints`]), invalid options
 /// ([`IkError::Unsupported`]), or [`IkError::NotConverged`] with the best errors reached.
 pub fn solve(
     robot: &dyn Kinematics,
@@ -275,7 +284,17 @@ pub fn solve(
     seed: &[f64],
     opts: &NumericOptions,
 ) -> Result<Solution, IkError> {
-    solve_impl(robot, target, seed, opts, None)
+    solve_impl(robot, &ValidPose::new(target)?, seed, opts, None)
+}
+
+/// [`solve`] for a pose checked once at the boundary ([`ValidPose`]).
+pub(crate) fn solve_valid(
+    robot: &dyn Kinematics,
+    valid: &ValidPose,
+    seed: &[f64],
+    opts: &NumericOptions,
+) -> Result<Solution, IkError> {
+    solve_impl(robot, valid, seed, opts, None)
 }
 
 /// One iteration of [`solve_traced`].
@@ -301,19 +320,23 @@ pub fn solve_traced(
     seed: &[f64],
     opts: &NumericOptions,
 ) -> (Result<Solution, IkError>, Vec<NumericIteration>) {
+    let valid = match ValidPose::new(target) {
+        Ok(v) => v,
+        Err(e) => return (Err(e), Vec::new()),
+    };
     let mut trace = Vec::new();
-    let result = solve_impl(robot, target, seed, opts, Some(&mut trace));
+    let result = solve_impl(robot, &valid, seed, opts, Some(&mut trace));
     (result, trace)
 }
 
 fn solve_impl(
     robot: &dyn Kinematics,
-    target: &Matrix4<f64>,
+    valid: &ValidPose,
     seed: &[f64],
     opts: &NumericOptions,
     mut trace: Option<&mut Vec<NumericIteration>>,
 ) -> Result<Solution, IkError> {
-    validate_pose(target)?;
+    let target = &valid.matrix();
     robot.check_joints(seed)?;
     opts.check()?;
     let n = robot.dof();
@@ -575,15 +598,31 @@ pub fn many_start(
     rng_seed: u64,
     opts: &NumericOptions,
 ) -> Vec<Solution> {
-    if validate_pose(target).is_err() || opts.check().is_err() {
+    match ValidPose::new(target) {
+        Ok(valid) => many_start_valid(robot, &valid, starts, rng_seed, opts),
+        Err(_) => Vec::new(),
+    }
+}
+
+/// [`many_start`] for a pose checked once at the boundary ([`ValidPose`]): the pose is not
+/// checked again per start.
+pub(crate) fn many_start_valid(
+    robot: &dyn Kinematics,
+    valid: &ValidPose,
+    starts: usize,
+    rng_seed: u64,
+    opts: &NumericOptions,
+) -> Vec<Solution> {
+    if opts.check().is_err() {
         return Vec::new();
     }
+    let target = &valid.matrix();
     let scale = prismatic_scale(robot, target);
     let mut rng = SplitMix64::new(rng_seed);
     let mut found: Vec<Solution> = Vec::new();
     for _ in 0..starts {
         let seed = random_joints(robot, scale, &mut rng);
-        if let Ok(s) = solve(robot, target, &seed, opts) {
+        if let Ok(s) = solve_valid(robot, valid, &seed, opts) {
             insert_distinct(robot, &mut found, s, DEDUPE_TOLERANCE);
         }
     }

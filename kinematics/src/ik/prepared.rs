@@ -57,8 +57,8 @@ use crate::ik::limits::{self, Representatives};
 use crate::ik::solutions::{self, DEDUPE_TOLERANCE};
 use crate::ik::structure::{ArmLengths, WristStructure, ik_structure};
 use crate::ik::types::{
-    Completeness, IkError, Method, Solution, inverse_rigid, rotation, translation, validate_pose,
-    verify, wrap_angle,
+    Completeness, IkError, Method, Solution, ValidPose, inverse_rigid, rotation, translation,
+    validate_pose, verify, wrap_angle,
 };
 use crate::ik::wrist::{DUJ_SINGULAR_C5C6, OffsetClass, duj_class_from_principal, duj_principal};
 use crate::interpreter::fixed_matrix;
@@ -704,16 +704,16 @@ impl<'a> PreparedSolver<'a> {
 
     /// The fast-path certificate per branch; `None` where nothing is settled (for arms other
     /// than the articulated one: where the whole certificate does not hold).
-    fn certified(&self, pose: &Matrix4<f64>) -> Result<Option<Certified>, IkError> {
+    fn certified(&self, pose: &ValidPose) -> Result<Option<Certified>, IkError> {
         let art;
         let owned;
-        let statuses: &[BranchStatus] = match self.complete.articulated_certificate(pose)? {
+        let statuses: &[BranchStatus] = match self.complete.articulated_certificate_valid(pose)? {
             Some(s) => {
                 art = s;
                 &art
             }
             None => {
-                let c = self.complete.certificate(pose)?;
+                let c = self.complete.certificate_valid(pose)?;
                 if !c.holds || c.solutions.is_none() || c.branches.len() > MAX_BRANCHES {
                     return Ok(None);
                 }
@@ -752,7 +752,13 @@ impl<'a> PreparedSolver<'a> {
     /// Errors: a bad pose; [`IkError::Unreachable`] if there is no real solution (a proof
     /// when certified); [`IkError::Singular`] for a pose reached by a singular continuum.
     pub fn solve_all(&self, pose: &Matrix4<f64>) -> Result<Vec<Solution>, IkError> {
-        let (found, _) = self.solve_modulo_turns(pose)?;
+        self.solve_all_valid(&ValidPose::new(pose)?)
+    }
+
+    /// [`PreparedSolver::solve_all`] for a pose checked once at the boundary.
+    fn solve_all_valid(&self, valid: &ValidPose) -> Result<Vec<Solution>, IkError> {
+        let pose = &valid.matrix();
+        let (found, _) = self.solve_modulo_turns_valid(valid)?;
         limits::expand(
             self.iteration.robot,
             pose,
@@ -768,8 +774,16 @@ impl<'a> PreparedSolver<'a> {
         &self,
         pose: &Matrix4<f64>,
     ) -> Result<(Vec<Solution>, Completeness), IkError> {
+        self.solve_modulo_turns_valid(&ValidPose::new(pose)?)
+    }
+
+    /// [`PreparedSolver::solve_modulo_turns`] for a pose checked once at the boundary.
+    pub(crate) fn solve_modulo_turns_valid(
+        &self,
+        valid: &ValidPose,
+    ) -> Result<(Vec<Solution>, Completeness), IkError> {
         let robot = self.iteration.robot;
-        let (mut found, distinct, completeness) = self.found(pose)?;
+        let (mut found, distinct, completeness) = self.found(valid)?;
         if !distinct {
             found = solutions::dedupe(robot, found, DEDUPE_TOLERANCE);
         }
@@ -806,8 +820,9 @@ impl<'a> PreparedSolver<'a> {
 
     /// Every solution, not sorted, and whether the set is already distinct (the
     /// all-certified path: one configuration per contracting (branch, class) and wrist twin).
-    fn found(&self, pose: &Matrix4<f64>) -> Result<(Vec<Solution>, bool, Completeness), IkError> {
-        let cert = self.certified(pose)?;
+    fn found(&self, valid: &ValidPose) -> Result<(Vec<Solution>, bool, Completeness), IkError> {
+        let pose = &valid.matrix();
+        let cert = self.certified(valid)?;
         if let Some(cert) = cert
             && let Some(fast) = self.fast_runs(pose, &cert)
         {
@@ -819,12 +834,12 @@ impl<'a> PreparedSolver<'a> {
                 }
                 return Ok((fast, true, Completeness::certified()));
             }
-            let mut rest = self.complete.solve_except(pose, cert.known)?;
+            let mut rest = self.complete.solve_except_valid(valid, cert.known)?;
             rest.solutions.extend(fast);
             let completeness = rest.completeness();
             return Ok((rest.into_result()?, false, completeness));
         }
-        let all = self.complete.solve(pose)?;
+        let all = self.complete.solve_except_valid(valid, [false; 4])?;
         let completeness = all.completeness();
         Ok((all.into_result()?, false, completeness))
     }
@@ -846,7 +861,7 @@ impl<'a> PreparedSolver<'a> {
         seed: &[f64],
     ) -> Result<Option<Solution>, IkError> {
         let robot = self.iteration.robot;
-        validate_pose(pose)?;
+        let valid = ValidPose::new(pose)?;
         robot.check_joints(seed)?;
         let Loop::Articulated { l1, l2, l3, .. } = self.iteration.kind else {
             return Ok(None);
@@ -868,7 +883,7 @@ impl<'a> PreparedSolver<'a> {
         } else {
             OffsetClass::Reversed
         };
-        let Some(statuses) = self.complete.articulated_certificate(pose)? else {
+        let Some(statuses) = self.complete.articulated_certificate_valid(&valid)? else {
             return Ok(None);
         };
         if !matches!(statuses[branch], BranchStatus::Contracting { .. }) {
@@ -903,10 +918,10 @@ impl<'a> PreparedSolver<'a> {
     /// ([`IkError::Joints`]); [`IkError::Unreachable`] if nothing was found.
     pub fn nearest(&self, pose: &Matrix4<f64>, seed: &[f64]) -> Result<Solution, IkError> {
         let robot = self.iteration.robot;
-        validate_pose(pose)?;
+        let valid = ValidPose::new(pose)?;
         robot.check_joints(seed)?;
         if !self.widens
-            && let Some(cert) = self.certified(pose)?
+            && let Some(cert) = self.certified(&valid)?
             && cert.all
             && cert.count > 0
         {
@@ -934,15 +949,15 @@ impl<'a> PreparedSolver<'a> {
                 }
             }
         }
-        match self.solve_all(pose) {
+        match self.solve_all_valid(&valid) {
             Ok(all) => solutions::nearest(robot, &all, seed)
                 .cloned()
                 .ok_or_else(|| IkError::Unreachable {
                     reason: "no solution".into(),
                 }),
             Err(err @ (IkError::Unreachable { .. } | IkError::Singular(_))) => {
-                let numeric = crate::ik::solver::SolveOptions::default().numeric;
-                match crate::ik::numeric::solve(robot, pose, seed, &numeric) {
+                let numeric = crate::ik::numeric::NumericOptions::unconstrained();
+                match crate::ik::numeric::solve_valid(robot, &valid, seed, &numeric) {
                     Ok(s)
                         if s.position_error <= self.opts.accept_tolerance
                             && s.orientation_error <= self.opts.accept_tolerance =>

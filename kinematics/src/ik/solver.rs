@@ -5,16 +5,17 @@
 //! Strategy ([`strategy`]):
 //! - a chain whose table admits a geometric closed form (spherical wrist with two parallel or
 //!   two intersecting arm axes or a general arm, three parallel axes next to an intersecting
-//!   pair; [`mod@crate::schema::classify`]) → [`geometric_plan::solve`] on the plan prepared once
-//!   per robot ([`Kinematics::geometric_plan`]);
+//!   pair; [`mod@crate::schema::classify`]) → [`crate::ik::geometric_plan::solve`] on the
+//!   plan prepared once per robot ([`Kinematics::geometric_plan`]);
 //! - `whole = "cartesian-duj"` / `"cylindrical2-duj"` → [`closed_form::cartesian_duj`] /
 //!   [`closed_form::cylindrical2_duj`] (Eq. 8, Eqs. 9–10);
 //! - an arm with a decoupled wrist (spherical, or DUJ with `L = 0`) →
 //!   [`closed_form::decoupled`];
 //! - an arm with the offset DUJ wrist ([`SolveOptions::complete`], the default) → the
 //!   iterative method ([`iterative::iterate`]) when the fast-path certificate
-//!   ([`complete::fast_path_certificate`]) proves it finds every solution and it found the
-//!   certified count; otherwise the complete solver ([`complete::solve_all`]);
+//!   ([`crate::ik::complete::fast_path_certificate`]) proves it finds every solution and it
+//!   found the certified count; otherwise the complete solver
+//!   ([`crate::ik::complete::solve_all`]);
 //! - the same without `complete`, or where the complete solver does not apply → the
 //!   iterative method, every branch; a run that stalls, diverges or loses its branch is
 //!   handed to the numeric solver ([`numeric::solve`], damped least squares) seeded with the
@@ -24,6 +25,10 @@
 //!   certify its answer;
 //! - otherwise → many-start numeric search ([`numeric::many_start`]), run unconstrained
 //!   (limits are flagged afterwards, [`limits`]).
+//!
+//! Each strategy's method sits behind one small trait (`family::IkFamily`, one implementor
+//! per family); the driver checks the pose once ([`ValidPose`]), selects the family from
+//! the strategy and hands it the checked pose.
 //!
 //! Limits never remove a solution ([`limits`]): every solution carries `within_limits`, and a
 //! joint whose limits span more than a turn contributes every representative inside them
@@ -41,17 +46,16 @@ use nalgebra::Matrix4;
 
 use crate::ik::arm::ArmGeometry;
 use crate::ik::closed_form;
-use crate::ik::complete;
-use crate::ik::geometric_plan;
-use crate::ik::iterative::{self, BranchOutcome, BranchTrace, IterativeOptions};
-use crate::ik::limits::{self, Representatives};
-use crate::ik::numeric::{self, NumericOptions};
-use crate::ik::prepared::PreparedSolver;
-use crate::ik::solutions::{self, DEDUPE_TOLERANCE};
-use crate::ik::structure::ik_structure;
-use crate::ik::types::{
-    Completeness, IkError, Method, Solution, ValidPose, rotation, validate_pose, verify,
+use crate::ik::family::{
+    CartesianDujFamily, Cylindrical2DujFamily, DecoupledFamily, DujWristAloneFamily,
+    General6rFamily, GeometricPlanFamily, IkFamily, NumericFamily, OffsetDujFamily, numeric_accept,
 };
+use crate::ik::iterative::{self, BranchTrace, IterativeOptions};
+use crate::ik::limits;
+use crate::ik::numeric;
+use crate::ik::solutions;
+use crate::ik::structure::ik_structure;
+use crate::ik::types::{Completeness, IkError, Solution, ValidPose};
 use crate::ik::wrist::{OffsetClass, WristGeometry};
 use crate::model::WholeSolver;
 use crate::robot::Kinematics;
@@ -152,54 +156,7 @@ pub fn strategy(robot: &dyn Kinematics) -> Result<Strategy, IkError> {
     })
 }
 
-/// Settings of the driver.
-#[derive(Clone, Debug, PartialEq)]
-pub struct SolveOptions {
-    /// The iterative method's settings.
-    pub iterative: IterativeOptions,
-    /// The numeric solver's settings (fallback and robots without `[ik]`).
-    pub numeric: NumericOptions,
-    /// Hand failed iterative runs to the numeric solver (default true).
-    pub numeric_fallback: bool,
-    /// Starts of the many-start numeric search (robots without `[ik]`, or when no iterative
-    /// run converged), default 64.
-    pub numeric_starts: usize,
-    /// Seed of the many-start search's pseudo-random generator.
-    pub rng_seed: u64,
-    /// Solutions closer than this (largest wrapped joint difference, rad / m) are one.
-    pub dedupe_tolerance: f64,
-    /// A numeric result is kept only if FK closes to this, metres and radians.
-    pub accept_tolerance: f64,
-    /// For offset-wrist robots, return a provably complete set: the iterative method's
-    /// solutions only when [`complete::fast_path_certificate`] holds and they reach its
-    /// count, otherwise [`complete::solve_all`] (default true). With `false`, the paper's
-    /// iterative method plus the numeric fallback answers, without a completeness claim.
-    pub complete: bool,
-    /// Revolute joints whose limits span more than a turn: every representative inside the
-    /// limits (default) or one per solution modulo 2π ([`limits`]).
-    pub representatives: Representatives,
-}
-
-impl Default for SolveOptions {
-    fn default() -> Self {
-        SolveOptions {
-            iterative: IterativeOptions::default(),
-            // Search unconstrained and flag limits afterwards: clamping inside the search
-            // loses in-limit solutions whose basin crosses a bound ([`limits`]).
-            numeric: NumericOptions {
-                respect_limits: false,
-                ..NumericOptions::default()
-            },
-            numeric_fallback: true,
-            numeric_starts: 64,
-            rng_seed: 0x5eed,
-            dedupe_tolerance: DEDUPE_TOLERANCE,
-            accept_tolerance: 1e-9,
-            complete: true,
-            representatives: Representatives::default(),
-        }
-    }
-}
+pub use crate::ik::family::SolveOptions;
 
 /// Every solution the robot's methods find for `pose` (see the module docs), deduplicated,
 /// sorted lexicographically by joint vector. With default [`SolveOptions`].
@@ -211,208 +168,6 @@ pub fn solve_all(robot: &dyn Kinematics, pose: &Matrix4<f64>) -> Result<Vec<Solu
     solve_all_with(robot, pose, &SolveOptions::default())
 }
 
-fn numeric_accept(s: &Solution, tol: f64) -> bool {
-    s.position_error <= tol && s.orientation_error <= tol
-}
-
-/// The many-start numeric search of `opts` (starts, seed, options), keeping only the solutions
-/// [`numeric_accept`] passes.
-fn accepted_many_start(
-    robot: &dyn Kinematics,
-    pose: &Matrix4<f64>,
-    opts: &SolveOptions,
-) -> Vec<Solution> {
-    numeric::many_start(
-        robot,
-        pose,
-        opts.numeric_starts,
-        opts.rng_seed,
-        &opts.numeric,
-    )
-    .into_iter()
-    .filter(|s| numeric_accept(s, opts.accept_tolerance))
-    .fold(Vec::new(), |mut kept: Vec<Solution>, s| {
-        match kept.iter_mut().find(|k| same_cluster(robot, pose, k, &s)) {
-            Some(k)
-                if s.position_error + s.orientation_error
-                    < k.position_error + k.orientation_error =>
-            {
-                *k = s;
-            }
-            Some(_) => {}
-            None => kept.push(s),
-        }
-        kept
-    })
-}
-
-/// Whether two numeric solutions are one root met twice: near a singular configuration the
-/// search stops anywhere inside a thin valley of residual below its tolerance, so one root
-/// comes back as several points a little apart. They are one if they are within
-/// [`CLUSTER_RADIUS`] (largest wrapped joint difference) and the configuration halfway between
-/// them closes FK to [`CLUSTER_RESIDUAL`] as well (between two distinct roots the residual
-/// rises). Used for the numeric search only: closed forms keep exact deduplication, so that
-/// near-double roots stay two.
-fn same_cluster(robot: &dyn Kinematics, pose: &Matrix4<f64>, a: &Solution, b: &Solution) -> bool {
-    let d = solutions::joint_difference(robot, &b.joints, &a.joints);
-    if d.iter().any(|x| x.abs() > CLUSTER_RADIUS) {
-        return false;
-    }
-    let mid: Vec<f64> = a
-        .joints
-        .iter()
-        .zip(&d)
-        .map(|(x, dx)| x + 0.5 * dx)
-        .collect();
-    let m = verify(robot, pose, mid, 0, Method::Numeric);
-    m.position_error <= CLUSTER_RESIDUAL && m.orientation_error <= CLUSTER_RESIDUAL
-}
-
-/// Numeric solutions closer than this (rad / m, largest joint difference) may be one root.
-const CLUSTER_RADIUS: f64 = 1e-2;
-/// ... if the midpoint between them closes FK to this (m / rad).
-const CLUSTER_RESIDUAL: f64 = 1e-8;
-
-fn describe(traces: &[BranchTrace]) -> String {
-    let mut parts = Vec::new();
-    for t in traces {
-        let what = match &t.outcome {
-            BranchOutcome::Converged => "converged".to_string(),
-            BranchOutcome::Unreachable { iteration, .. } => {
-                format!("out of reach at iteration {iteration}")
-            }
-            BranchOutcome::Singular { iteration, .. } => {
-                format!("singular at iteration {iteration}")
-            }
-            BranchOutcome::Diverged => "diverged".into(),
-            BranchOutcome::Stagnated => "stagnated".into(),
-            BranchOutcome::IterationLimit => "iteration cap".into(),
-        };
-        let class = match t.class {
-            OffsetClass::Principal => "+",
-            OffsetClass::Reversed => "-",
-        };
-        parts.push(format!("branch {}{class}: {what}", t.branch));
-    }
-    parts.join(", ")
-}
-
-/// A numeric solution and every other wrist solution on its forearm that closes FK as well
-/// (for the DUJ wrist: its twin `(θ4, θ5 + π, π − θ6)`, same pose).
-fn with_wrist_twins(
-    robot: &dyn Kinematics,
-    wrist: &WristGeometry,
-    pose: &Matrix4<f64>,
-    s: Solution,
-    opts: &SolveOptions,
-) -> Vec<Solution> {
-    let mut out = Vec::with_capacity(2);
-    if let Some(t_f) = robot.forearm_unchecked(&s.joints)
-        && let Ok(all) = wrist.solve(&(rotation(&t_f).transpose() * rotation(pose)))
-    {
-        for w in all {
-            let mut q = s.joints.clone();
-            wrist.scatter(&w.angles, &mut q);
-            let v = verify(robot, pose, q, s.iterations, Method::Numeric);
-            if numeric_accept(&v, opts.accept_tolerance) {
-                out.push(v);
-            }
-        }
-    }
-    out.push(s);
-    out
-}
-
-/// The certified path for an offset DUJ robot: [`PreparedSolver`] (the fast-path certificate
-/// per arm branch, the prepared iteration for the settled branches, the complete solver for
-/// the rest), prepared per call; with non-default iteration options the same path through the
-/// free functions.
-fn complete_path(
-    robot: &dyn Kinematics,
-    pose: &Matrix4<f64>,
-    opts: &SolveOptions,
-) -> Result<(Vec<Solution>, Completeness), IkError> {
-    if opts.iterative == IterativeOptions::default() && opts.dedupe_tolerance == DEDUPE_TOLERANCE {
-        return PreparedSolver::new(robot)?.solve_modulo_turns(pose);
-    }
-    let certified = complete::fast_path_certificate(robot, pose)?;
-    if certified.holds
-        && let Some(count) = certified.solutions
-    {
-        let res = iterative::iterate(robot, pose, &opts.iterative)?;
-        let mut fast = solutions::dedupe(robot, res.solutions(), opts.dedupe_tolerance);
-        if fast.len() == count {
-            if count == 0 {
-                return Err(IkError::Unreachable {
-                    reason: format!(
-                        "no real solution (fast-path certificate: {})",
-                        certified.reason
-                    ),
-                });
-            }
-            solutions::sort_lexicographic(&mut fast);
-            return Ok((fast, Completeness::certified()));
-        }
-    }
-    let detailed = complete::solve_all_detailed(robot, pose)?;
-    let completeness = detailed.completeness();
-    let mut all = detailed.into_result()?;
-    all = solutions::dedupe(robot, all, opts.dedupe_tolerance);
-    solutions::sort_lexicographic(&mut all);
-    Ok((all, completeness))
-}
-
-/// The general 6R path: the elimination's candidates as joint vectors, verified by the robot's
-/// FK; when the answer is not certified, the many-start numeric search's solutions are added
-/// (so that an uncertified answer is never smaller than the numeric one).
-fn general_6r(
-    robot: &dyn Kinematics,
-    pose: &Matrix4<f64>,
-    opts: &SolveOptions,
-) -> Result<(Vec<Solution>, Completeness), IkError> {
-    let Some(g) = robot.general6r() else {
-        return Err(IkError::Unsupported(format!(
-            "{}: no general 6R solver prepared",
-            robot.name()
-        )));
-    };
-    let answer = g.solve_pose(pose);
-    let mut out: Vec<Solution> = answer
-        .solutions
-        .iter()
-        .map(|u| {
-            verify(
-                robot,
-                pose,
-                g.joint_variables(u).to_vec(),
-                0,
-                Method::General6r,
-            )
-        })
-        .filter(|s| numeric_accept(s, opts.accept_tolerance))
-        .collect();
-    if !answer.certified {
-        for s in accepted_many_start(robot, pose, opts) {
-            if !out.iter().any(|k| same_cluster(robot, pose, k, &s)) {
-                out.push(s);
-            }
-        }
-    }
-    if out.is_empty() {
-        return Err(IkError::Unreachable {
-            reason: if answer.certified {
-                "general 6R elimination (certified): no real solution".into()
-            } else {
-                format!(
-                    "general 6R elimination (not certified) and numeric search from {} starts: no solution found",
-                    opts.numeric_starts
-                )
-            },
-        });
-    }
-    Ok((out, answer.completeness()))
-}
-
 /// [`solve_all`] with explicit options. Limits never remove a solution: each carries
 /// `within_limits`, and joints whose limits span more than a turn contribute every
 /// representative inside them unless [`SolveOptions::representatives`] says otherwise.
@@ -421,8 +176,17 @@ pub fn solve_all_with(
     pose: &Matrix4<f64>,
     opts: &SolveOptions,
 ) -> Result<Vec<Solution>, IkError> {
-    let found = solve_modulo_turns(robot, pose, opts)?.0;
-    limits::expand(robot, pose, found, opts.representatives)
+    solve_all_with_valid(robot, &ValidPose::new(pose)?, opts)
+}
+
+/// [`solve_all_with`] for a pose checked once at the boundary.
+fn solve_all_with_valid(
+    robot: &dyn Kinematics,
+    valid: &ValidPose,
+    opts: &SolveOptions,
+) -> Result<Vec<Solution>, IkError> {
+    let found = solve_modulo_turns_valid(robot, valid, opts)?.0;
+    limits::expand(robot, &valid.matrix(), found, opts.representatives)
 }
 
 /// [`solve_all_with`] and its completeness statement: certified for the closed forms (every
@@ -448,102 +212,38 @@ fn solve_modulo_turns(
     pose: &Matrix4<f64>,
     opts: &SolveOptions,
 ) -> Result<(Vec<Solution>, Completeness), IkError> {
-    // Checked once here; the closed-form plan path uses the checked pose as is.
-    let valid = ValidPose::new(pose)?;
-    // The closed forms are complete for their structure; the other arms say otherwise.
-    let mut complete = Completeness::certified();
-    let mut found = match strategy(robot)? {
-        Strategy::Geometric(_) => match robot.geometric_plan() {
-            Some(plan) => geometric_plan::solve(robot, plan, &valid)?,
-            None => {
-                return Err(IkError::Unsupported(format!(
-                    "{}: the geometric closed form needs the robot's prepared plan",
-                    robot.name()
-                )));
-            }
-        },
-        Strategy::WholeClosedForm(WholeSolver::CartesianDuj) => {
-            closed_form::cartesian_duj(robot, pose)?
-        }
-        Strategy::WholeClosedForm(WholeSolver::Cylindrical2Duj) => {
-            closed_form::cylindrical2_duj(robot, pose)?
-        }
-        Strategy::Decoupled => closed_form::decoupled(robot, pose)?,
-        Strategy::Iterative => {
-            if opts.complete {
-                match complete_path(robot, pose, opts) {
-                    Ok(answer) => return Ok(answer),
-                    Err(IkError::Unsupported(_)) => {}
-                    Err(e) => return Err(e),
-                }
-            }
-            complete = Completeness::not_certified(if opts.complete {
-                "the paper's iterative method (no complete solver for this robot): it misses \
-                 solutions on some poses"
-            } else {
-                "the paper's iterative method (complete solver switched off): it misses \
-                 solutions on some poses"
-            });
-            let res = iterative::iterate(robot, pose, &opts.iterative)?;
-            let mut out = res.solutions();
-            if opts.numeric_fallback {
-                let wrist = WristGeometry::from_robot(robot)?;
-                for t in &res.traces {
-                    if t.outcome == BranchOutcome::Converged {
-                        continue;
-                    }
-                    if let Some(seed) = &t.last_joints
-                        && let Ok(s) = numeric::solve(robot, pose, seed, &opts.numeric)
-                        && numeric_accept(&s, opts.accept_tolerance)
-                    {
-                        out.extend(with_wrist_twins(robot, &wrist, pose, s, opts));
-                    }
-                }
-                if out.is_empty() {
-                    out = accepted_many_start(robot, pose, opts);
-                }
-            }
-            if out.is_empty() {
-                return Err(IkError::Unreachable {
-                    reason: format!(
-                        "no solution found by the iterative method ({}){}",
-                        describe(&res.traces),
-                        if opts.numeric_fallback {
-                            " nor by the numeric fallback"
-                        } else {
-                            ""
-                        }
-                    ),
-                });
-            }
-            out
-        }
-        Strategy::DujWristAlone => closed_form::duj_wrist_alone(robot, pose)?,
-        Strategy::General6r => {
-            let (found, c) = general_6r(robot, pose, opts)?;
-            complete = c;
-            found
-        }
-        Strategy::Numeric => {
-            complete = Completeness::not_certified(format!(
-                "many-start numeric search ({} starts): no completeness guarantee",
-                opts.numeric_starts
-            ));
-            let out = accepted_many_start(robot, pose, opts);
-            if out.is_empty() {
-                return Err(IkError::Unreachable {
-                    reason: format!(
-                        "numeric search from {} starts found no solution",
-                        opts.numeric_starts
-                    ),
-                });
-            }
-            out
-        }
-    };
-    found = solutions::dedupe(robot, found, opts.dedupe_tolerance);
+    solve_modulo_turns_valid(robot, &ValidPose::new(pose)?, opts)
+}
+
+/// [`solve_modulo_turns`] for a pose checked once (here, at the boundary): the family the
+/// robot's structure selects ([`family`]) answers; its solutions are deduplicated and sorted
+/// unless it did so itself.
+fn solve_modulo_turns_valid(
+    robot: &dyn Kinematics,
+    valid: &ValidPose,
+    opts: &SolveOptions,
+) -> Result<(Vec<Solution>, Completeness), IkError> {
+    let answer = family(strategy(robot)?).solve(robot, valid, opts)?;
+    if answer.finished {
+        return Ok((answer.solutions, answer.completeness));
+    }
+    let mut found = solutions::dedupe(robot, answer.solutions, opts.dedupe_tolerance);
     solutions::sort_lexicographic(&mut found);
-    Ok((found, complete))
+    Ok((found, answer.completeness))
+}
+
+/// The solver family of a strategy (selected by structure, [`strategy`]).
+fn family(strategy: Strategy) -> &'static dyn IkFamily {
+    match strategy {
+        Strategy::Geometric(_) => &GeometricPlanFamily,
+        Strategy::WholeClosedForm(WholeSolver::CartesianDuj) => &CartesianDujFamily,
+        Strategy::WholeClosedForm(WholeSolver::Cylindrical2Duj) => &Cylindrical2DujFamily,
+        Strategy::Decoupled => &DecoupledFamily,
+        Strategy::Iterative => &OffsetDujFamily,
+        Strategy::DujWristAlone => &DujWristAloneFamily,
+        Strategy::General6r => &General6rFamily,
+        Strategy::Numeric => &NumericFamily,
+    }
 }
 
 /// The solution nearest to `seed` (Euclidean distance of wrapped joint differences,
@@ -578,7 +278,7 @@ pub fn solve_nearest_with(
     seed: &[f64],
     opts: &SolveOptions,
 ) -> Result<Solution, IkError> {
-    validate_pose(pose)?;
+    let valid = ValidPose::new(pose)?;
     robot.check_joints(seed)?;
     if strategy(robot)? == Strategy::Iterative
         && let Some(branch) = solutions::branch_of(robot, seed)
@@ -605,14 +305,14 @@ pub fn solve_nearest_with(
             return Ok(best.clone());
         }
     }
-    match solve_all_with(robot, pose, opts) {
+    match solve_all_with_valid(robot, &valid, opts) {
         Ok(all) => solutions::nearest(robot, &all, seed)
             .cloned()
             .ok_or_else(|| IkError::Unreachable {
                 reason: "no solution".into(),
             }),
         Err(err @ (IkError::Unreachable { .. } | IkError::Singular(_))) => {
-            match numeric::solve(robot, pose, seed, &opts.numeric) {
+            match numeric::solve_valid(robot, &valid, seed, &opts.numeric) {
                 Ok(s) if numeric_accept(&s, opts.accept_tolerance) => Ok(s),
                 _ => Err(err),
             }

@@ -224,7 +224,9 @@ impl ValidPose {
     pub fn new(pose: &Matrix4<f64>) -> Result<ValidPose, IkError> {
         // `x − x` is 0 for a finite entry and NaN for ±∞ or NaN: one test on the usual path;
         // the first offending entry (row-major) is looked up only for the error.
-        if pose.iter().map(|x| x - x).sum::<f64>().is_nan() {
+        #[allow(clippy::eq_op)] // `x − x` is the point: NaN exactly for a non-finite `x`.
+        let probe: f64 = pose.iter().map(|x| x - x).sum();
+        if probe.is_nan() {
             for row in 0..4 {
                 for col in 0..4 {
                     let value = pose[(row, col)];

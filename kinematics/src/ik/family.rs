@@ -61,7 +61,7 @@ pub struct SolveOptions {
     /// completeness claim.
     pub complete: bool,
     /// Revolute joints whose limits span more than a turn: every representative inside the
-    /// limits (default) or one per solution modulo 2π ([`limits`]).
+    /// limits (default) or one per solution modulo 2π ([`crate::ik::limits`]).
     pub representatives: Representatives,
 }
 
@@ -70,7 +70,7 @@ impl Default for SolveOptions {
         SolveOptions {
             iterative: IterativeOptions::default(),
             // Search unconstrained and flag limits afterwards: clamping inside the search
-            // loses in-limit solutions whose basin crosses a bound ([`limits`]).
+            // loses in-limit solutions whose basin crosses a bound ([`crate::ik::limits`]).
             numeric: NumericOptions::unconstrained(),
             numeric_fallback: true,
             numeric_starts: 64,

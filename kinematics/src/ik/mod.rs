@@ -20,6 +20,7 @@ pub mod set;
 pub mod solutions;
 pub mod solver;
 pub mod structure;
+pub mod trajectory;
 mod types;
 pub mod wrist;
 
@@ -29,5 +30,6 @@ pub use types::*;
 // boundary) → `set` (dedupe, sort, limits, nearest: no solver imports) → the solver families
 // (`geometric` behind `geometric::FamilySolver`, `closed_form`, `iterative`, `complete`,
 // `numeric`, `general6r`), each behind one `family::IkFamily` for the driver → the drivers
-// (`geometric_plan`, `solver`: validate once, select the family by structure) → `solutions`
-// (branch labels, trajectory following, which re-solve).
+// (`geometric_plan`, `solver`: validate once, select the family by structure) → `trajectory`
+// (following a path, which re-solves). `solutions` (the `set` re-exports and branch labels)
+// calls no solver, so every layer above `set` may use it.

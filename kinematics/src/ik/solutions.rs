@@ -67,7 +67,6 @@ pub fn branch_of(robot: &dyn Kinematics, q: &[f64]) -> Option<BranchId> {
     })
 }
 
-
 #[cfg(test)]
 mod tests {
     use super::*;

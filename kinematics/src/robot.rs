@@ -40,6 +40,18 @@ pub trait Kinematics: Send + Sync {
     /// Determinant of the 6×6 Jacobian. Meaningless (NaN) if `dof != 6`.
     fn det_unchecked(&self, q: &[f64]) -> f64;
 
+    /// `det J` along one joint: `out[t]` is [`Kinematics::det_unchecked`] at `q` with joint
+    /// `joint` set to `values[t]` (radians or metres), bit for bit. Requires
+    /// `values.len() == out.len()`, `joint < q.len()` and `q.len() == self.dof()`.
+    ///
+    /// The default body is compiled for each implementing type, so even through
+    /// `&dyn Kinematics` it costs one dynamic call per run and calls `det_unchecked`
+    /// statically; with the varied joint a constant the optimiser can hoist the terms of the
+    /// other joints (their sines and cosines) out of the loop. Used by the singularity scans.
+    fn det_along(&self, q: &[f64], joint: usize, values: &[f64], out: &mut [f64]) {
+        det_along_with(self, q, joint, values, out);
+    }
+
     /// Pose of the forearm frame `{F}` in the base frame (`T_base_F`, base transform included),
     /// over the arm rows of the `[ik]` section; `None` without one.
     fn forearm_unchecked(&self, q: &[f64]) -> Option<Matrix4<f64>>;
@@ -142,5 +154,49 @@ pub trait Kinematics: Send + Sync {
     fn frames(&self, q: &[f64]) -> Result<Vec<Matrix4<f64>>, KinematicsError> {
         self.check_joints(q)?;
         Ok(crate::interpreter::chain_frames(self.model(), q))
+    }
+}
+
+/// The default [`Kinematics::det_along`]: dispatches on the varied joint so that, for 6-joint
+/// robots, the loop sees a constant index into a local joint array.
+#[inline]
+fn det_along_with<K: Kinematics + ?Sized>(
+    robot: &K,
+    q: &[f64],
+    joint: usize,
+    values: &[f64],
+    out: &mut [f64],
+) {
+    assert_eq!(values.len(), out.len(), "det_along: one output per value");
+    /// The loop for the varied joint `J` of a 6-joint robot.
+    #[inline(always)]
+    fn along<K: Kinematics + ?Sized, const J: usize>(
+        robot: &K,
+        base: &[f64; 6],
+        values: &[f64],
+        out: &mut [f64],
+    ) {
+        let mut q = *base;
+        for (o, &v) in out.iter_mut().zip(values) {
+            q[J] = v;
+            *o = robot.det_unchecked(&q);
+        }
+    }
+    if let Ok(base) = <&[f64; 6]>::try_from(q) {
+        match joint {
+            0 => along::<K, 0>(robot, base, values, out),
+            1 => along::<K, 1>(robot, base, values, out),
+            2 => along::<K, 2>(robot, base, values, out),
+            3 => along::<K, 3>(robot, base, values, out),
+            4 => along::<K, 4>(robot, base, values, out),
+            5 => along::<K, 5>(robot, base, values, out),
+            _ => panic!("det_along: joint {joint} out of range for 6 joints"),
+        }
+    } else {
+        let mut q = q.to_vec();
+        for (o, &v) in out.iter_mut().zip(values) {
+            q[joint] = v;
+            *o = robot.det_unchecked(&q);
+        }
     }
 }

@@ -110,6 +110,26 @@ fn plain_loop(grid: &Grid, det: impl Fn(&[f64; 6]) -> f64) -> f64 {
     smallest
 }
 
+/// [`plain_loop`] a row of the last axis at a time through [`Kinematics::det_along`] (the
+/// evaluation the scan does, without its bookkeeping): the smallest `|det|`.
+fn row_loop<K: Kinematics + ?Sized>(robot: &K, grid: &Grid) -> f64 {
+    let axes = grid.axes();
+    assert_eq!(axes.len(), 3, "the paper grid varies three joints");
+    let mut q = grid.point(0).expect("non-empty grid");
+    let row: Vec<f64> = (0..axes[2].count).map(|k| axes[2].value(k)).collect();
+    let mut dets = vec![0.0; row.len()];
+    let mut smallest = f64::INFINITY;
+    for i in 0..axes[0].count {
+        q[axes[0].joint] = axes[0].value(i);
+        for j in 0..axes[1].count {
+            q[axes[1].joint] = axes[1].value(j);
+            robot.det_along(black_box(&q), axes[2].joint, &row, &mut dets);
+            smallest = dets.iter().fold(smallest, |m, d| m.min(d.abs()));
+        }
+    }
+    smallest
+}
+
 fn scan_min<K: Kinematics + ?Sized>(robot: &K, grid: &Grid) -> f64 {
     scan(
         robot,
@@ -144,6 +164,9 @@ fn overhead_group<K: Kinematics>(c: &mut Criterion, robot: &'static K, det: fn(&
     });
     group.bench_function("plain-loop-dyn", |b| {
         b.iter(|| black_box(plain_loop(&grid, |q| dynamic.det_unchecked(q))))
+    });
+    group.bench_function("row-loop-dyn", |b| {
+        b.iter(|| black_box(row_loop(dynamic, &grid)))
     });
     for (threads, pool) in [1, 2].iter().zip(&pools) {
         group.bench_function(format!("scan-{threads}-thread-dyn"), |b| {
@@ -180,6 +203,9 @@ fn overhead_cpu_group<K: Kinematics>(
     });
     group.bench_function("plain-loop-dyn", |b| {
         b.iter_custom(|iters| cpu_time(iters, || plain_loop(&grid, |q| dynamic.det_unchecked(q))))
+    });
+    group.bench_function("row-loop-dyn", |b| {
+        b.iter_custom(|iters| cpu_time(iters, || row_loop(dynamic, &grid)))
     });
     group.bench_function("scan-1-thread-dyn", |b| {
         b.iter_custom(|iters| cpu_time(iters, || pool.install(|| scan_min(dynamic, &grid))))

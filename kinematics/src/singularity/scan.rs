@@ -546,17 +546,6 @@ impl HistBins {
         }
     }
 
-    /// The values of slot `slot` (underflow, a bin or overflow): `[floor, ceiling)`, positive.
-    #[inline]
-    fn range(&self, slot: usize) -> (f64, f64) {
-        let floor = if slot == 0 {
-            f64::from_bits(1)
-        } else {
-            self.edge_at[slot - 1]
-        };
-        (floor, self.edge_at[slot])
-    }
-
     /// `-1` for underflow, `bins` for overflow, else the bin of `x` (`x > 0`, finite).
     #[cfg(test)]
     fn bin(&self, x: f64) -> i64 {
@@ -635,51 +624,83 @@ impl Acc {
     }
 
     /// [`Acc::add_point`] for the consecutive points `first, first + 1, …` with values
-    /// `vals`: the same counts, lists and histogram, from two passes without data-dependent
-    /// branches on the common path. The first finds the smallest and largest `|m|` of the
-    /// finite values; their first positions are looked up only when they beat the
-    /// accumulator's (the first of equal values wins, as in index order). Neighbouring values mostly share a
-    /// histogram bin, so the pass counts in a register while the values stay inside the
-    /// current slot's edges and looks a slot up only when they leave it. Below-threshold
-    /// points are listed by a second pass only for a row that has some.
+    /// `vals`: the same counts, lists and histogram, without data-dependent branches on the
+    /// common path. One pass over the row (four independent lanes, so that it vectorises)
+    /// finds the smallest and largest `|m|` of the finite values and counts the non-finite
+    /// values, the infinities, the zeros and the values below the threshold. The histogram
+    /// follows from counts against its edges: every finite value is `>=` each edge up to the
+    /// row's smallest and none is `>=` an edge above its largest, so only the edges `E_k` in
+    /// `(lowest, highest]` need a counting pass (`#{finite |m| >= E_k}`, one comparison per
+    /// value), and slot `s` gets the difference of the counts at `E_{s-1}` and `E_s`. A
+    /// smooth row usually spans zero or one edge. The first positions of the smallest and
+    /// largest values are looked up only when they beat the accumulator's (the first of equal
+    /// values wins, as in index order); below-threshold points are listed by a second pass
+    /// only for a row that has some.
     #[inline]
     fn add_run(&mut self, first: u64, vals: &[f64], threshold: f64, bins: &HistBins) {
-        let mut lowest = f64::INFINITY;
-        let mut highest = -1.0f64;
-        let mut non_finite = 0u64;
-        let mut below = 0u64;
-        let mut zeros = 0u64;
-        for &v in vals {
-            let abs = v.abs();
-            // NaN and ±inf fail `abs < inf`; `min`/`max` of non-NaN operands vectorise.
-            let finite = abs < f64::INFINITY;
-            non_finite += u64::from(!finite);
-            lowest = lowest.min(if finite { abs } else { f64::INFINITY });
-            highest = highest.max(if finite { abs } else { -1.0 });
+        const LANES: usize = 4;
+        let mut lowest = [f64::INFINITY; LANES];
+        let mut highest = [-1.0f64; LANES];
+        let mut non_finite = [0u64; LANES];
+        let mut infinite = [0u64; LANES];
+        let mut below = [0u64; LANES];
+        let mut zeros = [0u64; LANES];
+        let mut lane = |l: usize, v: f64| {
+            let x = v.abs();
+            // NaN and ±inf fail `x < inf`; the selects below see no NaN, so that they are
+            // plain min/max instructions.
+            let finite = x < f64::INFINITY;
+            let low = if finite { x } else { f64::INFINITY };
+            let high = if finite { x } else { -1.0 };
+            lowest[l] = if low < lowest[l] { low } else { lowest[l] };
+            highest[l] = if high > highest[l] { high } else { highest[l] };
+            non_finite[l] += u64::from(!finite);
+            infinite[l] += u64::from(x == f64::INFINITY);
+            below[l] += u64::from(x < threshold);
+            zeros[l] += u64::from(x == 0.0);
+        };
+        let mut quads = vals.chunks_exact(LANES);
+        for quad in &mut quads {
+            for (l, &v) in quad.iter().enumerate() {
+                lane(l, v);
+            }
         }
+        for (l, &v) in quads.remainder().iter().enumerate() {
+            lane(l, v);
+        }
+        let lowest = lowest.into_iter().fold(f64::INFINITY, f64::min);
+        let highest = highest.into_iter().fold(-1.0, f64::max);
+        let non_finite: u64 = non_finite.iter().sum();
+        let infinite: u64 = infinite.iter().sum();
+        let below: u64 = below.iter().sum();
+        let zeros: u64 = zeros.iter().sum();
         self.non_finite += non_finite;
-        if non_finite == vals.len() as u64 {
+        let finite = vals.len() as u64 - non_finite;
+        if finite == 0 {
             return;
         }
-        // The current slot's half-open range [floor, ceiling) and its pending count.
-        let (mut slot, mut floor, mut ceiling, mut pending) = (0usize, 1.0f64, 0.0f64, 0u64);
-        for &v in vals {
-            let x = v.abs();
-            // NaN is inside no range (both comparisons fail).
-            if !(x >= floor && x < ceiling) {
-                // Leaving the slot (or NaN, infinite, zero: none is inside a slot's range).
-                if x == 0.0 {
-                    zeros += 1;
-                } else if x < f64::INFINITY {
-                    (slot, floor, ceiling) = self.switch_slot(bins, slot, pending, x);
-                    pending = 1;
-                }
+        // Edges `<= x` for a finite `x >= 0`: the slot of `x`, or none for zero.
+        let edges_below = |x: f64| if x == 0.0 { 0 } else { bins.slot(x) };
+        let (lo, hi) = (edges_below(lowest), edges_below(highest));
+        // `ge(k)`: finite values `>= E_k` (infinities pass every comparison).
+        let ge = |k: usize| -> u64 {
+            if k < lo {
+                finite
+            } else if k >= hi {
+                0
             } else {
-                pending += 1;
+                let edge = bins.edge_at[k];
+                vals.iter().map(|v| u64::from(v.abs() >= edge)).sum::<u64>() - infinite
             }
-            below += u64::from(x < threshold);
+        };
+        let mut above = finite;
+        for slot in lo..=hi {
+            let next = ge(slot);
+            self.hist[slot] += above - next;
+            above = next;
         }
-        self.hist[slot] += pending;
+        // Zeros are below every edge, so they were counted as underflow.
+        self.hist[0] -= zeros;
         self.hist[bins.bins as usize + 2] += zeros;
         if below > 0 {
             self.below_count += below;
@@ -732,23 +753,6 @@ impl Acc {
                 self.max = Some((key, vals[t]));
             }
         }
-    }
-
-    /// Books `pending` values in `slot` and returns the slot of `x` (finite, > 0) with its
-    /// range: the rare path of [`Acc::add_run`], kept out of its loop.
-    #[cold]
-    #[inline(never)]
-    fn switch_slot(
-        &mut self,
-        bins: &HistBins,
-        slot: usize,
-        pending: u64,
-        x: f64,
-    ) -> (usize, f64, f64) {
-        self.hist[slot] += pending;
-        let slot = bins.slot(x);
-        let (floor, ceiling) = bins.range(slot);
-        (slot, floor, ceiling)
     }
 
     /// [`Acc::add_pair`] for the pairs `(first + t, first + t + stride)` along `axis`, with
@@ -913,6 +917,8 @@ struct Worker<'a, K: Kinematics + ?Sized> {
     /// [`sign_class`] of each held `det J` (only with sign changes).
     classes: Vec<u8>,
     q: Vec<f64>,
+    /// Joint values of the row being evaluated.
+    row: Vec<f64>,
     digits: Vec<u64>,
     acc: Acc,
 }
@@ -962,11 +968,12 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
             self.vals.resize(at + run as usize, 0.0);
             let mut d = d0 as f64;
             if self.plain_det {
-                for out in &mut self.vals[at..] {
-                    self.q[joint] = value(d);
-                    *out = self.robot.det_unchecked(&self.q);
-                    d += 1.0;
-                }
+                // The row's joint values, then one `det_along` call (see its docs: the
+                // other joints' terms are computed once per row).
+                self.row.clear();
+                self.row.extend((0..run).map(|t| value(d + t as f64)));
+                self.robot
+                    .det_along(&self.q, joint, &self.row, &mut self.vals[at..]);
             } else {
                 for out in &mut self.vals[at..] {
                     self.q[joint] = value(d);
@@ -1273,6 +1280,7 @@ pub fn scan<K: Kinematics + ?Sized>(
                 held: (0, 0),
                 classes: Vec::new(),
                 q: vec![0.0; model.dof()],
+                row: Vec::new(),
                 digits: Vec::with_capacity(naxes),
                 acc: Acc::new(opts, naxes),
             },

@@ -4,9 +4,12 @@
 //!
 //! `scan-overhead/<robot>` puts the scan machinery's per-point cost next to the floor, on the
 //! same grid in one run: a plain one-thread loop over the generated determinant (inherent
-//! `det_array`, and through `&dyn Kinematics`), the full `scan` (min/max, threshold list, sign
+//! `det_array`, and through `&dyn Kinematics`), the same loop a row at a time through
+//! `Kinematics::det_along` (the scan's evaluation without its bookkeeping: `scan-1-thread`
+//! minus `row-loop` is the machinery's cost), the full `scan` (min/max, threshold list, sign
 //! changes, histogram) on one thread and on two, each through `&dyn Kinematics` (as `kin scan`
-//! calls it) and on the concrete generated type.
+//! calls it) and on the concrete generated type. `scan-overhead-cpu/<robot>` measures the
+//! one-thread variants in thread CPU time, which a loaded machine does not stretch.
 //!
 //! Reproduce: `cargo bench -p robots --bench scan`, then `python3 scripts/bench_table.py`.
 
@@ -144,9 +147,17 @@ fn scan_min<K: Kinematics + ?Sized>(robot: &K, grid: &Grid) -> f64 {
     .value
 }
 
+/// The robot through `&dyn Kinematics` as `kin scan` gets it (`robots::find`): its vtable is
+/// built in the `robots` crate, where the default [`Kinematics::det_along`] is compiled with
+/// the generated `det_unchecked` inlined (the other joints' sines and cosines hoisted out of
+/// the row). A vtable built here, in the bench crate, would call `det_unchecked` out of line.
+fn as_kin_scan_calls_it(name: &str) -> &'static dyn Kinematics {
+    robots::find(name).expect("built-in").generated
+}
+
 fn overhead_group<K: Kinematics>(c: &mut Criterion, robot: &'static K, det: fn(&[f64; 6]) -> f64) {
     let name = robot.model().name.clone();
-    let dynamic: &dyn Kinematics = robot;
+    let dynamic = as_kin_scan_calls_it(&name);
     let grid = Grid::parse(robot.model(), VARY, FIX, AngleUnit::Degrees).expect("valid grid");
     let pools = [1, 2].map(|n| {
         ThreadPoolBuilder::new()
@@ -187,7 +198,7 @@ fn overhead_cpu_group<K: Kinematics>(
     det: fn(&[f64; 6]) -> f64,
 ) {
     let name = robot.model().name.clone();
-    let dynamic: &dyn Kinematics = robot;
+    let dynamic = as_kin_scan_calls_it(&name);
     let grid = Grid::parse(robot.model(), VARY, FIX, AngleUnit::Degrees).expect("valid grid");
     let pool = ThreadPoolBuilder::new()
         .num_threads(1)

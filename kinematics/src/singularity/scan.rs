@@ -641,10 +641,10 @@ impl Acc {
         const LANES: usize = 4;
         let mut lowest = [f64::INFINITY; LANES];
         let mut highest = [-1.0f64; LANES];
-        let mut non_finite = [0u64; LANES];
-        let mut infinite = [0u64; LANES];
-        let mut below = [0u64; LANES];
-        let mut zeros = [0u64; LANES];
+        // Counts in f64 lanes (exact: a row is far shorter than 2^53), so that the
+        // comparisons become masks added in vector registers.
+        let mut non_finite = [0.0f64; LANES];
+        let mut below = [0.0f64; LANES];
         let mut lane = |l: usize, v: f64| {
             let x = v.abs();
             // NaN and ±inf fail `x < inf`; the selects below see no NaN, so that they are
@@ -654,10 +654,8 @@ impl Acc {
             let high = if finite { x } else { -1.0 };
             lowest[l] = if low < lowest[l] { low } else { lowest[l] };
             highest[l] = if high > highest[l] { high } else { highest[l] };
-            non_finite[l] += u64::from(!finite);
-            infinite[l] += u64::from(x == f64::INFINITY);
-            below[l] += u64::from(x < threshold);
-            zeros[l] += u64::from(x == 0.0);
+            non_finite[l] += if finite { 0.0 } else { 1.0 };
+            below[l] += if x < threshold { 1.0 } else { 0.0 };
         };
         let mut quads = vals.chunks_exact(LANES);
         for quad in &mut quads {
@@ -670,19 +668,23 @@ impl Acc {
         }
         let lowest = lowest.into_iter().fold(f64::INFINITY, f64::min);
         let highest = highest.into_iter().fold(-1.0, f64::max);
-        let non_finite: u64 = non_finite.iter().sum();
-        let infinite: u64 = infinite.iter().sum();
-        let below: u64 = below.iter().sum();
-        let zeros: u64 = zeros.iter().sum();
+        let non_finite = non_finite.iter().sum::<f64>() as u64;
+        let below = below.iter().sum::<f64>() as u64;
         self.non_finite += non_finite;
         let finite = vals.len() as u64 - non_finite;
         if finite == 0 {
             return;
         }
+        // Zeros (only when the smallest value is one: rare).
+        let zeros = if lowest == 0.0 {
+            vals.iter().filter(|v| **v == 0.0).count() as u64
+        } else {
+            0
+        };
         // Edges `<= x` for a finite `x >= 0`: the slot of `x`, or none for zero.
         let edges_below = |x: f64| if x == 0.0 { 0 } else { bins.slot(x) };
         let (lo, hi) = (edges_below(lowest), edges_below(highest));
-        // `ge(k)`: finite values `>= E_k` (infinities pass every comparison).
+        // `ge(k)`: finite values `>= E_k` (NaN fails the comparison, infinity the second).
         let ge = |k: usize| -> u64 {
             if k < lo {
                 finite
@@ -690,7 +692,12 @@ impl Acc {
                 0
             } else {
                 let edge = bins.edge_at[k];
-                vals.iter().map(|v| u64::from(v.abs() >= edge)).sum::<u64>() - infinite
+                vals.iter()
+                    .map(|v| {
+                        let x = v.abs();
+                        u64::from(x >= edge && x < f64::INFINITY)
+                    })
+                    .sum::<u64>()
             }
         };
         let mut above = finite;
@@ -901,6 +908,9 @@ fn best_halo(strides: &[u64], chunk: u64, max_halo: u64) -> u64 {
         .unwrap_or(0)
 }
 
+/// Longest last grid axis whose joint values a worker keeps for every row.
+const ROW_CACHE: u64 = 1 << 16;
+
 /// One worker's reusable buffers and accumulator.
 struct Worker<'a, K: Kinematics + ?Sized> {
     robot: &'a K,
@@ -917,7 +927,7 @@ struct Worker<'a, K: Kinematics + ?Sized> {
     /// [`sign_class`] of each held `det J` (only with sign changes).
     classes: Vec<u8>,
     q: Vec<f64>,
-    /// Joint values of the row being evaluated.
+    /// Joint values of the last axis: all of them (`ROW_CACHE`), or the run being evaluated.
     row: Vec<f64>,
     digits: Vec<u64>,
     acc: Acc,
@@ -970,10 +980,22 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
             if self.plain_det {
                 // The row's joint values, then one `det_along` call (see its docs: the
                 // other joints' terms are computed once per row).
-                self.row.clear();
-                self.row.extend((0..run).map(|t| value(d + t as f64)));
+                // Every row of a short last axis has the same joint values: computed once
+                // per worker; a long one's run by run.
+                let values = if last.count <= ROW_CACHE {
+                    if self.row.len() as u64 != last.count {
+                        self.row.clear();
+                        self.row
+                            .extend((0..last.count).map(|t| value(t as f64)));
+                    }
+                    &self.row[d0 as usize..(d0 + run) as usize]
+                } else {
+                    self.row.clear();
+                    self.row.extend((0..run).map(|t| value(d + t as f64)));
+                    &self.row[..]
+                };
                 self.robot
-                    .det_along(&self.q, joint, &self.row, &mut self.vals[at..]);
+                    .det_along(&self.q, joint, values, &mut self.vals[at..]);
             } else {
                 for out in &mut self.vals[at..] {
                     self.q[joint] = value(d);

@@ -72,3 +72,82 @@ fn generated_and_interpreted_scans_agree() {
         }
     }
 }
+
+/// A robot whose `det_along` is the point-by-point loop over `det_unchecked` (no hoisting):
+/// the reference the generated robots' `det_along` must reproduce bit for bit.
+struct PointByPoint(&'static dyn Kinematics);
+
+impl Kinematics for PointByPoint {
+    fn model(&self) -> &kinematics::model::RobotModel {
+        self.0.model()
+    }
+    fn fk_unchecked(&self, q: &[f64]) -> kinematics::nalgebra::Matrix4<f64> {
+        self.0.fk_unchecked(q)
+    }
+    fn jacobian_unchecked(&self, q: &[f64], out: &mut [f64]) {
+        self.0.jacobian_unchecked(q, out)
+    }
+    fn det_unchecked(&self, q: &[f64]) -> f64 {
+        self.0.det_unchecked(q)
+    }
+    fn forearm_unchecked(&self, q: &[f64]) -> Option<kinematics::nalgebra::Matrix4<f64>> {
+        self.0.forearm_unchecked(q)
+    }
+    fn wrist_unchecked(&self, q: &[f64]) -> Option<kinematics::nalgebra::Matrix4<f64>> {
+        self.0.wrist_unchecked(q)
+    }
+    fn det_along(&self, q: &[f64], joint: usize, values: &[f64], out: &mut [f64]) {
+        let mut q = q.to_vec();
+        for (o, &v) in out.iter_mut().zip(values) {
+            q[joint] = v;
+            *o = self.0.det_unchecked(&q);
+        }
+    }
+}
+
+#[test]
+fn det_along_is_det_unchecked_bit_for_bit_on_every_builtin() {
+    for name in robots::names() {
+        let robot = robots::find(name).unwrap().generated;
+        if robot.dof() != 6 {
+            continue;
+        }
+        let values: Vec<f64> = (0..37).map(|t| -3.0 + 0.17 * f64::from(t)).collect();
+        for joint in 0..6 {
+            let q: Vec<f64> = (0..6)
+                .map(|j| 0.3 + 0.41 * j as f64 - 0.07 * joint as f64)
+                .collect();
+            let mut fast = vec![0.0; values.len()];
+            let mut slow = vec![0.0; values.len()];
+            robot.det_along(&q, joint, &values, &mut fast);
+            PointByPoint(robot).det_along(&q, joint, &values, &mut slow);
+            let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+            assert_eq!(bits(&fast), bits(&slow), "{name}, joint {joint}");
+        }
+    }
+}
+
+/// The paper's cylindrical grid (Section 4.2) at 5° steps: the scan through the generated
+/// robots' `det_along` gives exactly the result of the point-by-point determinants (counts,
+/// histogram, sign changes, extremes and lists, every value bit for bit).
+#[test]
+fn paper_grid_scan_is_unchanged_by_the_row_evaluation() {
+    for name in ["cylindrical1-duj", "cylindrical2-duj"] {
+        let robot = robots::find(name).unwrap().generated;
+        let grid = Grid::parse(
+            robot.model(),
+            "theta=0:355:5,theta5=-50:50:5,theta6=-50:50:5",
+            "r=0.2,h=0.5",
+            AngleUnit::Degrees,
+        )
+        .unwrap();
+        let opts = ScanOptions {
+            threshold: 1e-3,
+            ..ScanOptions::default()
+        };
+        let fast = run(robot, &grid, &opts);
+        let slow = run(&PointByPoint(robot), &grid, &opts);
+        assert_eq!(fast.points, grid.len());
+        assert_eq!(fast, slow, "{name}");
+    }
+}

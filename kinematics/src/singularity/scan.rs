@@ -985,8 +985,7 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
                 let values = if last.count <= ROW_CACHE {
                     if self.row.len() as u64 != last.count {
                         self.row.clear();
-                        self.row
-                            .extend((0..last.count).map(|t| value(t as f64)));
+                        self.row.extend((0..last.count).map(|t| value(t as f64)));
                     }
                     &self.row[d0 as usize..(d0 + run) as usize]
                 } else {
@@ -1873,6 +1872,72 @@ mod tests {
                         "split {split}, {spec:?}"
                     );
                 }
+            }
+        }
+    }
+
+    /// Rows spanning many histogram edges (a sweep over 30 decades, the edges themselves and
+    /// their neighbours, zeros, NaN and infinities sprinkled in): the edge-count histogram of
+    /// [`Acc::add_run`] equals the slot-by-slot one of [`Acc::add_point`].
+    #[test]
+    fn add_run_equals_add_point_on_rows_across_many_edges() {
+        for spec in [
+            HistogramSpec::default(),
+            HistogramSpec {
+                log10_min: -9.0,
+                log10_max: 1.0,
+                bins: 900,
+            },
+            HistogramSpec {
+                log10_min: -3.0,
+                log10_max: -2.0,
+                bins: 1,
+            },
+        ] {
+            let opts = ScanOptions {
+                threshold: 1e-4,
+                max_listed: 5,
+                histogram: spec,
+                ..ScanOptions::default()
+            };
+            let bins = HistBins::new(&spec);
+            let mut vals: Vec<f64> = (0..2000)
+                .map(|t| {
+                    let v = 10f64.powf(-22.0 + 0.015 * f64::from(t));
+                    if t % 3 == 0 { -v } else { v }
+                })
+                .collect();
+            for b in 0..=spec.bins {
+                let e = spec.linear_edge(b);
+                vals.extend([
+                    e,
+                    -e,
+                    f64::from_bits(e.to_bits() - 1),
+                    f64::from_bits(e.to_bits() + 1),
+                ]);
+            }
+            for (t, special) in [0.0, -0.0, f64::NAN, f64::INFINITY, -f64::INFINITY]
+                .into_iter()
+                .enumerate()
+            {
+                vals.insert(37 * t + 11, special);
+                vals.insert(vals.len() - 5 * t, special);
+            }
+            for row in [1usize, 3, 7, 101, 4096] {
+                let mut run = Acc::new(&opts, 1);
+                let mut point = Acc::new(&opts, 1);
+                for (r, chunk) in vals.chunks(row).enumerate() {
+                    let first = (r * row) as u64;
+                    run.add_run(first, chunk, opts.threshold, &bins);
+                    for (t, &v) in chunk.iter().enumerate() {
+                        point.add_point(first + t as u64, v, opts.threshold, &bins);
+                    }
+                }
+                assert_eq!(
+                    point_summary(run),
+                    point_summary(point),
+                    "row {row}, {spec:?}"
+                );
             }
         }
     }

@@ -66,6 +66,38 @@ impl<const N: usize> Lu<N> {
         x
     }
 
+    /// `A⁻¹ B` for the `M` columns of `b` (row-major `N×M`) at once: each column gets exactly
+    /// the operations of [`Lu::solve`] in the same order (so the same bits), with the loops
+    /// over the columns innermost, where they vectorise.
+    pub(crate) fn solve_many<const M: usize>(&self, b: &[[f64; M]; N]) -> [[f64; M]; N] {
+        let mut x: [[f64; M]; N] = std::array::from_fn(|i| b[self.perm[i]]);
+        for i in 0..N {
+            let (done, rest) = x.split_at_mut(i);
+            let xi = &mut rest[0];
+            for (j, xj) in done.iter().enumerate() {
+                let l = self.lu[i][j];
+                for (v, w) in xi.iter_mut().zip(xj) {
+                    *v -= l * w;
+                }
+            }
+        }
+        for i in (0..N).rev() {
+            let (head, done) = x.split_at_mut(i + 1);
+            let xi = &mut head[i];
+            for (j, xj) in done.iter().enumerate() {
+                let u = self.lu[i][i + 1 + j];
+                for (v, w) in xi.iter_mut().zip(xj) {
+                    *v -= u * w;
+                }
+            }
+            let d = self.lu[i][i];
+            for v in xi.iter_mut() {
+                *v /= d;
+            }
+        }
+        x
+    }
+
     /// Smallest over largest pivot magnitude (a cheap singularity indicator).
     pub(crate) fn pivot_ratio(&self) -> f64 {
         let (mut lo, mut hi) = (f64::INFINITY, 0.0f64);
@@ -103,17 +135,11 @@ pub(crate) fn quadratic_eigenvalues(
         return None;
     }
     // The lower block rows [−A⁻¹C, −A⁻¹B] of the companion matrix [[0, I], [X, Y]].
-    let mut low = [[0.0f64; N2]; 12];
-    for j in 0..12 {
-        let bj: [f64; 12] = std::array::from_fn(|i| b[i * 12 + j]);
-        let cj: [f64; 12] = std::array::from_fn(|i| c[i * 12 + j]);
-        let xb = lu.solve(&bj);
-        let xc = lu.solve(&cj);
-        for i in 0..12 {
-            low[i][j] = -xc[i];
-            low[i][12 + j] = -xb[i];
-        }
-    }
+    // Right-hand sides [C, B], solved together.
+    let rhs: [[f64; N2]; 12] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| if j < 12 { c[i * 12 + j] } else { b[i * 12 + j - 12] })
+    });
+    let low: [[f64; N2]; 12] = lu.solve_many(&rhs).map(|row| row.map(|v| -v));
     if low.iter().flatten().any(|v| !v.is_finite()) {
         return None;
     }
@@ -280,12 +306,14 @@ impl Deflation {
 #[inline(never)]
 pub(crate) fn factor_with_rcond(a: &[f64; 144]) -> Option<(Lu<12>, f64)> {
     let lu = Lu::<12>::new(to_rows::<12>(a))?;
+    let identity: [[f64; 12]; 12] =
+        std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }));
+    let inverse = lu.solve_many(&identity);
     let mut norm_a = 0.0f64;
     let mut norm_inv = 0.0f64;
     for j in 0..12 {
         norm_a = norm_a.max((0..12).map(|i| a[i * 12 + j].abs()).sum());
-        let e: [f64; 12] = std::array::from_fn(|i| if i == j { 1.0 } else { 0.0 });
-        norm_inv = norm_inv.max(lu.solve(&e).iter().map(|v| v.abs()).sum());
+        norm_inv = norm_inv.max((0..12).map(|i| inverse[i][j].abs()).sum());
     }
     let rc = 1.0 / (norm_a * norm_inv);
     Some((lu, if rc.is_finite() { rc } else { 0.0 }))
@@ -523,10 +551,12 @@ fn hqr<const N: usize>(a: &mut [[f64; N]; N]) -> Option<[(f64, f64); N]> {
 
 /// Householder QR with column pivoting of an `R×C` matrix (`R ≥ C`): `A P = Q R`. The
 /// reflectors are kept (below the diagonal, heads and factors apart) so that `Q` and `Qᵀ`
-/// can be applied.
+/// can be applied. Stored by columns, so that the reflector updates run over contiguous
+/// memory.
 pub(crate) struct Qr<const R: usize, const C: usize> {
-    /// `R` on and above the diagonal, reflector tails below.
-    a: [[f64; C]; R],
+    /// Column `j` of the factored matrix: `R` on and above the diagonal, reflector tails
+    /// below.
+    cols: [[f64; R]; C],
     /// Reflector heads `v[k][k]`.
     head: [f64; C],
     /// Reflector factors `β` (`H = I − β v vᵀ`; 0 for a skipped column).
@@ -536,25 +566,25 @@ pub(crate) struct Qr<const R: usize, const C: usize> {
 }
 
 impl<const R: usize, const C: usize> Qr<R, C> {
+    /// Factors `a` (row-major).
     #[inline(never)]
-    pub(crate) fn new(mut a: [[f64; C]; R]) -> Qr<R, C> {
+    pub(crate) fn new(a: [[f64; C]; R]) -> Qr<R, C> {
+        let mut cols: [[f64; R]; C] = std::array::from_fn(|j| std::array::from_fn(|i| a[i][j]));
         let mut head = [0.0; C];
         let mut beta = [0.0; C];
         let mut perm: [usize; C] = std::array::from_fn(|j| j);
         for k in 0..C {
             // Pivot: the remaining column of largest norm (recomputed: exact, and cheap here).
             let mut best = (k, -1.0);
-            for j in k..C {
-                let n: f64 = (k..R).map(|i| a[i][j] * a[i][j]).sum();
+            for (j, col) in cols.iter().enumerate().skip(k) {
+                let n: f64 = col[k..].iter().map(|v| v * v).sum();
                 if n > best.1 {
                     best = (j, n);
                 }
             }
             let (p, norm2) = best;
             if p != k {
-                for row in a.iter_mut() {
-                    row.swap(k, p);
-                }
+                cols.swap(k, p);
                 perm.swap(k, p);
             }
             let alpha = norm2.sqrt();
@@ -563,7 +593,9 @@ impl<const R: usize, const C: usize> Qr<R, C> {
                 beta[k] = 0.0;
                 continue;
             }
-            let x0 = a[k][k];
+            let (done, rest) = cols.split_at_mut(k + 1);
+            let v = &mut done[k];
+            let x0 = v[k];
             let rkk = -alpha.copysign(x0);
             let v0 = x0 - rkk;
             // vᵀv = v0² + (alpha² − x0²).
@@ -571,21 +603,22 @@ impl<const R: usize, const C: usize> Qr<R, C> {
             let b = if vtv > 0.0 { 2.0 / vtv } else { 0.0 };
             head[k] = v0;
             beta[k] = b;
-            a[k][k] = rkk;
-            for j in k + 1..C {
-                let mut w = v0 * a[k][j];
-                for i in k + 1..R {
-                    w += a[i][k] * a[i][j];
+            v[k] = rkk;
+            let tail = &v[k + 1..];
+            for col in rest.iter_mut() {
+                let mut w = v0 * col[k];
+                for (t, c) in tail.iter().zip(&col[k + 1..]) {
+                    w += t * c;
                 }
                 let w = b * w;
-                a[k][j] -= w * v0;
-                for i in k + 1..R {
-                    a[i][j] -= w * a[i][k];
+                col[k] -= w * v0;
+                for (c, t) in col[k + 1..].iter_mut().zip(tail) {
+                    *c -= w * t;
                 }
             }
         }
         Qr {
-            a,
+            cols,
             head,
             beta,
             perm,
@@ -594,12 +627,12 @@ impl<const R: usize, const C: usize> Qr<R, C> {
 
     /// `|R_kk|`.
     pub(crate) fn diag(&self, k: usize) -> f64 {
-        self.a[k][k].abs()
+        self.cols[k][k].abs()
     }
 
     /// `R_ij` (`i ≤ j`).
     pub(crate) fn r(&self, i: usize, j: usize) -> f64 {
-        self.a[i][j]
+        self.cols[j][i]
     }
 
     fn reflect(&self, k: usize, x: &mut [f64; R]) {
@@ -607,14 +640,15 @@ impl<const R: usize, const C: usize> Qr<R, C> {
         if b == 0.0 {
             return;
         }
+        let v = &self.cols[k];
         let mut w = self.head[k] * x[k];
         for i in k + 1..R {
-            w += self.a[i][k] * x[i];
+            w += v[i] * x[i];
         }
         let w = b * w;
         x[k] -= w * self.head[k];
         for i in k + 1..R {
-            x[i] -= w * self.a[i][k];
+            x[i] -= w * v[i];
         }
     }
 

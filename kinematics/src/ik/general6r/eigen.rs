@@ -137,7 +137,13 @@ pub(crate) fn quadratic_eigenvalues(
     // The lower block rows [−A⁻¹C, −A⁻¹B] of the companion matrix [[0, I], [X, Y]].
     // Right-hand sides [C, B], solved together.
     let rhs: [[f64; N2]; 12] = std::array::from_fn(|i| {
-        std::array::from_fn(|j| if j < 12 { c[i * 12 + j] } else { b[i * 12 + j - 12] })
+        std::array::from_fn(|j| {
+            if j < 12 {
+                c[i * 12 + j]
+            } else {
+                b[i * 12 + j - 12]
+            }
+        })
     });
     let low: [[f64; N2]; 12] = lu.solve_many(&rhs).map(|row| row.map(|v| -v));
     if low.iter().flatten().any(|v| !v.is_finite()) {
@@ -508,23 +514,30 @@ fn hqr<const N: usize>(a: &mut [[f64; N]; N]) -> Option<[(f64, f64); N]> {
                         let [r0, r1, r2] = a
                             .get_disjoint_mut([k, k + 1, k + 2])
                             .expect("distinct rows in range");
-                        for j in k..=n {
-                            let pp = r0[j] + q * r1[j] + r * r2[j];
-                            r2[j] -= pp * zz;
-                            r1[j] -= pp * yy;
-                            r0[j] -= pp * xx;
+                        // Zipped slices (no inclusive range, no index): the loop vectorises.
+                        let (r0, r1, r2) = (&mut r0[k..=n], &mut r1[k..=n], &mut r2[k..=n]);
+                        for ((a0, a1), a2) in r0.iter_mut().zip(r1.iter_mut()).zip(r2.iter_mut()) {
+                            let pp = *a0 + q * *a1 + r * *a2;
+                            *a2 -= pp * zz;
+                            *a1 -= pp * yy;
+                            *a0 -= pp * xx;
                         }
                         for row in &mut a[l..=mmin] {
-                            let pp = xx * row[k] + yy * row[k + 1] + zz * row[k + 2];
-                            row[k + 2] -= pp * r;
-                            row[k + 1] -= pp * q;
-                            row[k] -= pp;
+                            let t = &mut row[k..k + 3];
+                            let pp = xx * t[0] + yy * t[1] + zz * t[2];
+                            t[2] -= pp * r;
+                            t[1] -= pp * q;
+                            t[0] -= pp;
                         }
                     } else {
-                        for j in k..=n {
-                            let pp = a[k][j] + q * a[k + 1][j];
-                            a[k + 1][j] -= pp * yy;
-                            a[k][j] -= pp * xx;
+                        let [r0, r1] = a
+                            .get_disjoint_mut([k, k + 1])
+                            .expect("distinct rows in range");
+                        let (r0, r1) = (&mut r0[k..=n], &mut r1[k..=n]);
+                        for (a0, a1) in r0.iter_mut().zip(r1.iter_mut()) {
+                            let pp = *a0 + q * *a1;
+                            *a1 -= pp * yy;
+                            *a0 -= pp * xx;
                         }
                         for row in &mut a[l..=mmin] {
                             let pp = xx * row[k] + yy * row[k + 1];

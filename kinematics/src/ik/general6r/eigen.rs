@@ -702,32 +702,38 @@ pub(crate) struct NullSpace {
 pub(crate) fn null_space(m: &[f64; 144]) -> NullSpace {
     let qr = Qr::<12, 12>::new(to_rows::<12>(m));
     let r0 = qr.diag(0).max(f64::MIN_POSITIVE);
-    // Solves the first `rows` rows of R z = 0 for z[..rows], with z[rows..] given.
-    let back = |rows: usize, tail: &[f64]| -> [f64; 12] {
-        let mut z = [0.0; 12];
-        z[rows..].copy_from_slice(tail);
-        for i in (0..rows).rev() {
-            let mut s = 0.0;
-            for j in i + 1..12 {
-                s += qr.r(i, j) * z[j];
-            }
+    // Solves the first `rows[v]` rows of R z_v = 0 for z_v[..rows[v]], with the rest of z_v
+    // given, for the three vectors side by side (each in the order of a plain back
+    // substitution), then unpivots and normalises them.
+    let back = |rows: [usize; 3], mut z: [[f64; 12]; 3]| -> [[f64; 12]; 3] {
+        let top = rows.iter().copied().max().unwrap_or(0);
+        for i in (0..top).rev() {
             let d = qr.r(i, i);
-            z[i] = if d != 0.0 { -s / d } else { 0.0 };
+            for (zv, &rv) in z.iter_mut().zip(&rows) {
+                if i < rv {
+                    let mut s = 0.0;
+                    for j in i + 1..12 {
+                        s += qr.r(i, j) * zv[j];
+                    }
+                    zv[i] = if d != 0.0 { -s / d } else { 0.0 };
+                }
+            }
         }
-        let mut x = [0.0; 12];
-        for (k, &p) in qr.perm.iter().enumerate() {
-            x[p] = z[k];
-        }
-        let n = x.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if n > 0.0 && n.is_finite() {
-            x.map(|v| v / n)
-        } else {
-            [0.0; 12]
-        }
+        z.map(|zv| {
+            let mut x = [0.0; 12];
+            for (k, &p) in qr.perm.iter().enumerate() {
+                x[p] = zv[k];
+            }
+            let n = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if n > 0.0 && n.is_finite() {
+                x.map(|v| v / n)
+            } else {
+                [0.0; 12]
+            }
+        })
     };
-    let first = back(11, &[1.0]);
-    let a = back(10, &[1.0, 0.0]);
-    let b = back(10, &[0.0, 1.0]);
+    let unit = |k: usize| -> [f64; 12] { std::array::from_fn(|i| if i == k { 1.0 } else { 0.0 }) };
+    let [first, a, b] = back([11, 10, 10], [unit(11), unit(10), unit(11)]);
     // The member of span{a, b} orthogonal to `first`.
     let pick = if a.iter().zip(&first).map(|(x, y)| x * y).sum::<f64>().abs()
         < b.iter().zip(&first).map(|(x, y)| x * y).sum::<f64>().abs()

@@ -146,7 +146,11 @@ pub(crate) fn quadratic_eigenvalues(
         })
     });
     let low: [[f64; N2]; 12] = lu.solve_many(&rhs).map(|row| row.map(|v| -v));
-    if low.iter().flatten().any(|v| !v.is_finite()) {
+    if low
+        .as_flattened()
+        .iter()
+        .fold(false, |bad, v| bad | !v.is_finite())
+    {
         return None;
     }
     if let Some(d) = deflation
@@ -192,6 +196,8 @@ pub(crate) struct Deflation {
     base_w: [[f64; KEPT]; KEPT],
     /// The same for `Wᵀ C V`.
     base_v: [[f64; DEFLATED]; KEPT],
+    /// The lower halves of the complement's basis, transposed: `w_low_t[k][i] = w_i[12 + k]`.
+    w_low_t: [[f64; KEPT]; 12],
 }
 
 impl Deflation {
@@ -272,11 +278,13 @@ impl Deflation {
         let upper = |a: &[f64; N2], b: &[f64; N2]| (0..12).map(|k| a[k] * b[12 + k]).sum::<f64>();
         let base_w = std::array::from_fn(|i| std::array::from_fn(|j| upper(&w[i], &w[j])));
         let base_v = std::array::from_fn(|i| std::array::from_fn(|j| upper(&w[i], &v[j])));
+        let w_low_t = std::array::from_fn(|k| std::array::from_fn(|i| w[i][12 + k]));
         Some(Deflation {
             v,
             w,
             base_w,
             base_v,
+            w_low_t,
         })
     }
 
@@ -285,25 +293,55 @@ impl Deflation {
     /// norm).
     fn reduce(&self, low: &[[f64; N2]; 12]) -> Option<[[f64; KEPT]; KEPT]> {
         // `w_iᵀ C x = Σ_{k<12} w_i[k] x[12 + k] + Σ_{k<12} w_i[12 + k] (low x)[k]`: the first
-        // sum is precomputed, the second needs `low x` (12 entries).
+        // sum is precomputed, the second needs `low x` (12 entries). Each sum is accumulated
+        // in index order from the neutral element of `f64: Sum` (so it has the bits of the
+        // plain `.sum()`), several side by side so that the loops vectorise.
+        let zero: f64 = std::iter::empty::<f64>().sum();
+        let low_t: [[f64; 12]; N2] = std::array::from_fn(|k| std::array::from_fn(|i| low[i][k]));
         let low_times = |x: &[f64; N2]| -> [f64; 12] {
-            std::array::from_fn(|i| (0..N2).map(|k| low[i][k] * x[k]).sum())
+            let mut acc = [zero; 12];
+            for (col, &xk) in low_t.iter().zip(x) {
+                for (a, &l) in acc.iter_mut().zip(col) {
+                    *a += l * xk;
+                }
+            }
+            acc
         };
-        let lower =
-            |wi: &[f64; N2], lx: &[f64; 12]| -> f64 { (0..12).map(|k| wi[12 + k] * lx[k]).sum() };
-        let norm = low.iter().flatten().fold(1.0f64, |m, v| m.max(v.abs()));
+        // `lower(lx)[i] = Σ_k w_i[12 + k] lx[k]` for every `i`.
+        let lower = |lx: &[f64; 12]| -> [f64; KEPT] {
+            let mut acc = [zero; KEPT];
+            for (row, &lk) in self.w_low_t.iter().zip(lx) {
+                for (a, &w) in acc.iter_mut().zip(row) {
+                    *a += w * lk;
+                }
+            }
+            acc
+        };
+        // Largest |entry| (the entries are finite): max is exact, so lanes change nothing.
+        let mut lanes = [1.0f64; 4];
+        for quad in low.as_flattened().chunks_exact(4) {
+            for (m, v) in lanes.iter_mut().zip(quad) {
+                let a = v.abs();
+                *m = if a > *m { a } else { *m };
+            }
+        }
+        let norm = lanes.into_iter().fold(1.0f64, f64::max);
         for (j, x) in self.v.iter().enumerate() {
-            let lx = low_times(x);
-            for (i, wi) in self.w.iter().enumerate() {
-                if (self.base_v[i][j] + lower(wi, &lx)).abs() > 1e-10 * norm {
+            let lv = lower(&low_times(x));
+            for (i, l) in lv.iter().enumerate() {
+                if (self.base_v[i][j] + l).abs() > 1e-10 * norm {
                     return None;
                 }
             }
         }
-        let lw: [[f64; 12]; KEPT] = std::array::from_fn(|j| low_times(&self.w[j]));
-        Some(std::array::from_fn(|i| {
-            std::array::from_fn(|j| self.base_w[i][j] + lower(&self.w[i], &lw[j]))
-        }))
+        let mut out = [[0.0; KEPT]; KEPT];
+        for (j, wj) in self.w.iter().enumerate() {
+            let lw = lower(&low_times(wj));
+            for (i, row) in out.iter_mut().enumerate() {
+                row[j] = self.base_w[i][j] + lw[i];
+            }
+        }
+        Some(out)
     }
 }
 

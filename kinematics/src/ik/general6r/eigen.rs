@@ -36,12 +36,16 @@ impl<const N: usize> Lu<N> {
             }
             lu.swap(k, p);
             perm.swap(k, p);
-            for i in k + 1..N {
-                let f = lu[i][k] / pivot;
-                lu[i][k] = f;
+            // The pivot row and the rows below it, borrowed apart so that the update
+            // vectorises.
+            let (top, below) = lu.split_at_mut(k + 1);
+            let pivot_row = &top[k];
+            for row in below.iter_mut() {
+                let f = row[k] / pivot;
+                row[k] = f;
                 if f != 0.0 {
-                    for j in k + 1..N {
-                        lu[i][j] -= f * lu[k][j];
+                    for (x, &u) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
+                        *x -= f * u;
                     }
                 }
             }
@@ -397,8 +401,9 @@ fn hessenberg<const N: usize>(a: &mut [[f64; N]; N]) {
                 if y != 0.0 {
                     let y = y / x;
                     a[i][m - 1] = 0.0;
-                    for j in m..N {
-                        a[i][j] -= y * a[m][j];
+                    let [pivot_row, row_i] = a.get_disjoint_mut([m, i]).expect("m < i < N");
+                    for (v, &u) in row_i[m..].iter_mut().zip(&pivot_row[m..]) {
+                        *v -= y * u;
                     }
                     for row in a.iter_mut() {
                         row[m] += y * row[i];

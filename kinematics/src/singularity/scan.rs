@@ -462,6 +462,27 @@ fn sign_class(v: f64) -> u8 {
     u8::from(v > 0.0) | (u8::from(v < 0.0) << 1)
 }
 
+/// Whether `vals` holds both a value `> 0` and a value `< 0` (NaN is neither), in one pass
+/// of vectorisable minima and maxima.
+fn mixed_signs(vals: &[f64]) -> bool {
+    const LANES: usize = 4;
+    let mut lo = [0.0f64; LANES];
+    let mut hi = [0.0f64; LANES];
+    let mut quads = vals.chunks_exact(LANES);
+    for quad in &mut quads {
+        for l in 0..LANES {
+            // NaN fails both comparisons and leaves the lanes alone.
+            lo[l] = if quad[l] < lo[l] { quad[l] } else { lo[l] };
+            hi[l] = if quad[l] > hi[l] { quad[l] } else { hi[l] };
+        }
+    }
+    for &v in quads.remainder() {
+        lo[0] = if v < lo[0] { v } else { lo[0] };
+        hi[0] = if v > hi[0] { v } else { hi[0] };
+    }
+    lo.iter().any(|&v| v < 0.0) && hi.iter().any(|&v| v > 0.0)
+}
+
 /// Per-worker accumulator.
 #[derive(Clone, Debug)]
 struct Acc {
@@ -924,8 +945,11 @@ struct Worker<'a, K: Kinematics + ?Sized> {
     /// `det J` of the same indices when the measure is not `det` (sign changes).
     dets: Vec<f64>,
     held: (u64, u64),
-    /// [`sign_class`] of each held `det J` (only with sign changes).
+    /// [`sign_class`] of each held `det J` (only with sign changes, and only when
+    /// `mixed_signs`; empty otherwise).
     classes: Vec<u8>,
+    /// Whether the held `det J` values include both a positive and a negative one.
+    mixed_signs: bool,
     q: Vec<f64>,
     /// Joint values of the last axis: all of them (`ROW_CACHE`), or the run being evaluated.
     row: Vec<f64>,
@@ -1058,9 +1082,12 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
                 self.dets.copy_within(skip..skip + keep, 0);
                 self.dets.truncate(keep);
             }
-            if pairs {
+            // Classes exist only for a buffer with mixed signs (see below).
+            if pairs && self.classes.len() >= skip + keep {
                 self.classes.copy_within(skip..skip + keep, 0);
                 self.classes.truncate(keep);
+            } else {
+                self.classes.clear();
             }
             keep as u64
         } else {
@@ -1080,9 +1107,17 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
             } else {
                 &self.vals
             };
-            let known = self.classes.len();
-            self.classes
-                .extend(signs[known..].iter().map(|&v| sign_class(v)));
+            // A pair changes sign only if one value is > 0 and the other < 0: a buffer
+            // without both (the common case: a singular surface crosses few chunks) has no
+            // sign change among its held pairs, and needs no classes.
+            self.mixed_signs = mixed_signs(signs);
+            if self.mixed_signs {
+                let known = self.classes.len();
+                self.classes
+                    .extend(signs[known..].iter().map(|&v| sign_class(v)));
+            } else {
+                self.classes.clear();
+            }
         }
         self.held = (lo, ext);
         self.account(lo, hi, ext, pairs, threshold, bins);
@@ -1142,7 +1177,7 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
                     } else {
                         &self.vals
                     };
-                    if held > 0 {
+                    if held > 0 && self.mixed_signs {
                         let up = k + stride as usize;
                         let classes = &self.classes;
                         self.acc.add_pairs(
@@ -1300,6 +1335,7 @@ pub fn scan<K: Kinematics + ?Sized>(
                 dets: Vec::new(),
                 held: (0, 0),
                 classes: Vec::new(),
+                mixed_signs: false,
                 q: vec![0.0; model.dof()],
                 row: Vec::new(),
                 digits: Vec::with_capacity(naxes),

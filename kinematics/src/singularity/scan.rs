@@ -26,14 +26,15 @@
 //! The slice (the whole grid, or one [`Shard`]) is cut into contiguous chunks evaluated in
 //! parallel with rayon (the current pool: wrap the call in `ThreadPool::install` to choose
 //! the thread count). A chunk first evaluates its points into a buffer, a row of the last
-//! grid axis at a time (one joint update per point, [`Kinematics::det_unchecked`] called
-//! directly for `det`), together with the "halo" of points up to the largest neighbour stride
-//! past its end so that sign changes across the chunk boundary are seen; a worker that goes
-//! on with the next chunk keeps that halo instead of evaluating it again. Then the
-//! bookkeeping runs over the buffer row by row in tight passes: minimum and maximum, the
-//! histogram (counted in a register while neighbouring values stay in one bin), the
-//! below-threshold count, and sign changes counted over one byte per point before any pair
-//! is listed. Neighbours beyond `max_halo` are evaluated one by one. Memory per worker is
+//! grid axis at a time (for `det`, one [`Kinematics::det_along`] call per row: the generated
+//! robots' determinant with the other joints' terms computed once per row), together with
+//! the "halo" of points up to the largest neighbour stride past its end so that sign changes
+//! across the chunk boundary are seen; a worker that goes on with the next chunk keeps that
+//! halo instead of evaluating it again. Then the bookkeeping runs over the buffer row by row
+//! in tight, branch-free passes: one pass for the minimum, maximum, non-finite and
+//! below-threshold counts, the histogram from counts against the few bin edges the row
+//! spans, and, only for a buffer whose determinants have both signs, sign changes counted
+//! over one byte per point before any pair is listed. Neighbours beyond `max_halo` are evaluated one by one. Memory per worker is
 //! bounded by the chunk length plus the halo (at most about 1.1 M values), whatever the grid
 //! size.
 

@@ -4,9 +4,12 @@
 //!
 //! `scan-overhead/<robot>` puts the scan machinery's per-point cost next to the floor, on the
 //! same grid in one run: a plain one-thread loop over the generated determinant (inherent
-//! `det_array`, and through `&dyn Kinematics`), the full `scan` (min/max, threshold list, sign
+//! `det_array`, and through `&dyn Kinematics`), the same loop a row at a time through
+//! `Kinematics::det_along` (the scan's evaluation without its bookkeeping: `scan-1-thread`
+//! minus `row-loop` is the machinery's cost), the full `scan` (min/max, threshold list, sign
 //! changes, histogram) on one thread and on two, each through `&dyn Kinematics` (as `kin scan`
-//! calls it) and on the concrete generated type.
+//! calls it) and on the concrete generated type. `scan-overhead-cpu/<robot>` measures the
+//! one-thread variants in thread CPU time, which a loaded machine does not stretch.
 //!
 //! Reproduce: `cargo bench -p robots --bench scan`, then `python3 scripts/bench_table.py`.
 
@@ -110,6 +113,26 @@ fn plain_loop(grid: &Grid, det: impl Fn(&[f64; 6]) -> f64) -> f64 {
     smallest
 }
 
+/// [`plain_loop`] a row of the last axis at a time through [`Kinematics::det_along`] (the
+/// evaluation the scan does, without its bookkeeping): the smallest `|det|`.
+fn row_loop<K: Kinematics + ?Sized>(robot: &K, grid: &Grid) -> f64 {
+    let axes = grid.axes();
+    assert_eq!(axes.len(), 3, "the paper grid varies three joints");
+    let mut q = grid.point(0).expect("non-empty grid");
+    let row: Vec<f64> = (0..axes[2].count).map(|k| axes[2].value(k)).collect();
+    let mut dets = vec![0.0; row.len()];
+    let mut smallest = f64::INFINITY;
+    for i in 0..axes[0].count {
+        q[axes[0].joint] = axes[0].value(i);
+        for j in 0..axes[1].count {
+            q[axes[1].joint] = axes[1].value(j);
+            robot.det_along(black_box(&q), axes[2].joint, &row, &mut dets);
+            smallest = dets.iter().fold(smallest, |m, d| m.min(d.abs()));
+        }
+    }
+    smallest
+}
+
 fn scan_min<K: Kinematics + ?Sized>(robot: &K, grid: &Grid) -> f64 {
     scan(
         robot,
@@ -124,9 +147,17 @@ fn scan_min<K: Kinematics + ?Sized>(robot: &K, grid: &Grid) -> f64 {
     .value
 }
 
+/// The robot through `&dyn Kinematics` as `kin scan` gets it (`robots::find`): its vtable is
+/// built in the `robots` crate, where the default [`Kinematics::det_along`] is compiled with
+/// the generated `det_unchecked` inlined (the other joints' sines and cosines hoisted out of
+/// the row). A vtable built here, in the bench crate, would call `det_unchecked` out of line.
+fn as_kin_scan_calls_it(name: &str) -> &'static dyn Kinematics {
+    robots::find(name).expect("built-in").generated
+}
+
 fn overhead_group<K: Kinematics>(c: &mut Criterion, robot: &'static K, det: fn(&[f64; 6]) -> f64) {
     let name = robot.model().name.clone();
-    let dynamic: &dyn Kinematics = robot;
+    let dynamic = as_kin_scan_calls_it(&name);
     let grid = Grid::parse(robot.model(), VARY, FIX, AngleUnit::Degrees).expect("valid grid");
     let pools = [1, 2].map(|n| {
         ThreadPoolBuilder::new()
@@ -144,6 +175,9 @@ fn overhead_group<K: Kinematics>(c: &mut Criterion, robot: &'static K, det: fn(&
     });
     group.bench_function("plain-loop-dyn", |b| {
         b.iter(|| black_box(plain_loop(&grid, |q| dynamic.det_unchecked(q))))
+    });
+    group.bench_function("row-loop-dyn", |b| {
+        b.iter(|| black_box(row_loop(dynamic, &grid)))
     });
     for (threads, pool) in [1, 2].iter().zip(&pools) {
         group.bench_function(format!("scan-{threads}-thread-dyn"), |b| {
@@ -164,7 +198,7 @@ fn overhead_cpu_group<K: Kinematics>(
     det: fn(&[f64; 6]) -> f64,
 ) {
     let name = robot.model().name.clone();
-    let dynamic: &dyn Kinematics = robot;
+    let dynamic = as_kin_scan_calls_it(&name);
     let grid = Grid::parse(robot.model(), VARY, FIX, AngleUnit::Degrees).expect("valid grid");
     let pool = ThreadPoolBuilder::new()
         .num_threads(1)
@@ -180,6 +214,9 @@ fn overhead_cpu_group<K: Kinematics>(
     });
     group.bench_function("plain-loop-dyn", |b| {
         b.iter_custom(|iters| cpu_time(iters, || plain_loop(&grid, |q| dynamic.det_unchecked(q))))
+    });
+    group.bench_function("row-loop-dyn", |b| {
+        b.iter_custom(|iters| cpu_time(iters, || row_loop(dynamic, &grid)))
     });
     group.bench_function("scan-1-thread-dyn", |b| {
         b.iter_custom(|iters| cpu_time(iters, || pool.install(|| scan_min(dynamic, &grid))))

@@ -26,14 +26,15 @@
 //! The slice (the whole grid, or one [`Shard`]) is cut into contiguous chunks evaluated in
 //! parallel with rayon (the current pool: wrap the call in `ThreadPool::install` to choose
 //! the thread count). A chunk first evaluates its points into a buffer, a row of the last
-//! grid axis at a time (one joint update per point, [`Kinematics::det_unchecked`] called
-//! directly for `det`), together with the "halo" of points up to the largest neighbour stride
-//! past its end so that sign changes across the chunk boundary are seen; a worker that goes
-//! on with the next chunk keeps that halo instead of evaluating it again. Then the
-//! bookkeeping runs over the buffer row by row in tight passes: minimum and maximum, the
-//! histogram (counted in a register while neighbouring values stay in one bin), the
-//! below-threshold count, and sign changes counted over one byte per point before any pair
-//! is listed. Neighbours beyond `max_halo` are evaluated one by one. Memory per worker is
+//! grid axis at a time (for `det`, one [`Kinematics::det_along`] call per row: the generated
+//! robots' determinant with the other joints' terms computed once per row), together with
+//! the "halo" of points up to the largest neighbour stride past its end so that sign changes
+//! across the chunk boundary are seen; a worker that goes on with the next chunk keeps that
+//! halo instead of evaluating it again. Then the bookkeeping runs over the buffer row by row
+//! in tight, branch-free passes: one pass for the minimum, maximum, non-finite and
+//! below-threshold counts, the histogram from counts against the few bin edges the row
+//! spans, and, only for a buffer whose determinants have both signs, sign changes counted
+//! over one byte per point before any pair is listed. Neighbours beyond `max_halo` are evaluated one by one. Memory per worker is
 //! bounded by the chunk length plus the halo (at most about 1.1 M values), whatever the grid
 //! size.
 
@@ -462,6 +463,27 @@ fn sign_class(v: f64) -> u8 {
     u8::from(v > 0.0) | (u8::from(v < 0.0) << 1)
 }
 
+/// Whether `vals` holds both a value `> 0` and a value `< 0` (NaN is neither), in one pass
+/// of vectorisable minima and maxima.
+fn mixed_signs(vals: &[f64]) -> bool {
+    const LANES: usize = 4;
+    let mut lo = [0.0f64; LANES];
+    let mut hi = [0.0f64; LANES];
+    let mut quads = vals.chunks_exact(LANES);
+    for quad in &mut quads {
+        for l in 0..LANES {
+            // NaN fails both comparisons and leaves the lanes alone.
+            lo[l] = if quad[l] < lo[l] { quad[l] } else { lo[l] };
+            hi[l] = if quad[l] > hi[l] { quad[l] } else { hi[l] };
+        }
+    }
+    for &v in quads.remainder() {
+        lo[0] = if v < lo[0] { v } else { lo[0] };
+        hi[0] = if v > hi[0] { v } else { hi[0] };
+    }
+    lo.iter().any(|&v| v < 0.0) && hi.iter().any(|&v| v > 0.0)
+}
+
 /// Per-worker accumulator.
 #[derive(Clone, Debug)]
 struct Acc {
@@ -546,17 +568,6 @@ impl HistBins {
         }
     }
 
-    /// The values of slot `slot` (underflow, a bin or overflow): `[floor, ceiling)`, positive.
-    #[inline]
-    fn range(&self, slot: usize) -> (f64, f64) {
-        let floor = if slot == 0 {
-            f64::from_bits(1)
-        } else {
-            self.edge_at[slot - 1]
-        };
-        (floor, self.edge_at[slot])
-    }
-
     /// `-1` for underflow, `bins` for overflow, else the bin of `x` (`x > 0`, finite).
     #[cfg(test)]
     fn bin(&self, x: f64) -> i64 {
@@ -635,51 +646,90 @@ impl Acc {
     }
 
     /// [`Acc::add_point`] for the consecutive points `first, first + 1, …` with values
-    /// `vals`: the same counts, lists and histogram, from two passes without data-dependent
-    /// branches on the common path. The first finds the smallest and largest `|m|` of the
-    /// finite values; their first positions are looked up only when they beat the
-    /// accumulator's (the first of equal values wins, as in index order). Neighbouring values mostly share a
-    /// histogram bin, so the pass counts in a register while the values stay inside the
-    /// current slot's edges and looks a slot up only when they leave it. Below-threshold
-    /// points are listed by a second pass only for a row that has some.
+    /// `vals`: the same counts, lists and histogram, without data-dependent branches on the
+    /// common path. One pass over the row (four independent lanes, so that it vectorises)
+    /// finds the smallest and largest `|m|` of the finite values and counts the non-finite
+    /// values, the infinities, the zeros and the values below the threshold. The histogram
+    /// follows from counts against its edges: every finite value is `>=` each edge up to the
+    /// row's smallest and none is `>=` an edge above its largest, so only the edges `E_k` in
+    /// `(lowest, highest]` need a counting pass (`#{finite |m| >= E_k}`, one comparison per
+    /// value), and slot `s` gets the difference of the counts at `E_{s-1}` and `E_s`. A
+    /// smooth row usually spans zero or one edge. The first positions of the smallest and
+    /// largest values are looked up only when they beat the accumulator's (the first of equal
+    /// values wins, as in index order); below-threshold points are listed by a second pass
+    /// only for a row that has some.
     #[inline]
     fn add_run(&mut self, first: u64, vals: &[f64], threshold: f64, bins: &HistBins) {
-        let mut lowest = f64::INFINITY;
-        let mut highest = -1.0f64;
-        let mut non_finite = 0u64;
-        let mut below = 0u64;
-        let mut zeros = 0u64;
-        for &v in vals {
-            let abs = v.abs();
-            // NaN and ±inf fail `abs < inf`; `min`/`max` of non-NaN operands vectorise.
-            let finite = abs < f64::INFINITY;
-            non_finite += u64::from(!finite);
-            lowest = lowest.min(if finite { abs } else { f64::INFINITY });
-            highest = highest.max(if finite { abs } else { -1.0 });
+        const LANES: usize = 4;
+        let mut lowest = [f64::INFINITY; LANES];
+        let mut highest = [-1.0f64; LANES];
+        // Counts in f64 lanes (exact: a row is far shorter than 2^53), so that the
+        // comparisons become masks added in vector registers.
+        let mut non_finite = [0.0f64; LANES];
+        let mut below = [0.0f64; LANES];
+        let mut lane = |l: usize, v: f64| {
+            let x = v.abs();
+            // NaN and ±inf fail `x < inf`; the selects below see no NaN, so that they are
+            // plain min/max instructions.
+            let finite = x < f64::INFINITY;
+            let low = if finite { x } else { f64::INFINITY };
+            let high = if finite { x } else { -1.0 };
+            lowest[l] = if low < lowest[l] { low } else { lowest[l] };
+            highest[l] = if high > highest[l] { high } else { highest[l] };
+            non_finite[l] += if finite { 0.0 } else { 1.0 };
+            below[l] += if x < threshold { 1.0 } else { 0.0 };
+        };
+        let mut quads = vals.chunks_exact(LANES);
+        for quad in &mut quads {
+            for (l, &v) in quad.iter().enumerate() {
+                lane(l, v);
+            }
         }
+        for (l, &v) in quads.remainder().iter().enumerate() {
+            lane(l, v);
+        }
+        let lowest = lowest.into_iter().fold(f64::INFINITY, f64::min);
+        let highest = highest.into_iter().fold(-1.0, f64::max);
+        let non_finite = non_finite.iter().sum::<f64>() as u64;
+        let below = below.iter().sum::<f64>() as u64;
         self.non_finite += non_finite;
-        if non_finite == vals.len() as u64 {
+        let finite = vals.len() as u64 - non_finite;
+        if finite == 0 {
             return;
         }
-        // The current slot's half-open range [floor, ceiling) and its pending count.
-        let (mut slot, mut floor, mut ceiling, mut pending) = (0usize, 1.0f64, 0.0f64, 0u64);
-        for &v in vals {
-            let x = v.abs();
-            // NaN is inside no range (both comparisons fail).
-            if !(x >= floor && x < ceiling) {
-                // Leaving the slot (or NaN, infinite, zero: none is inside a slot's range).
-                if x == 0.0 {
-                    zeros += 1;
-                } else if x < f64::INFINITY {
-                    (slot, floor, ceiling) = self.switch_slot(bins, slot, pending, x);
-                    pending = 1;
-                }
+        // Zeros (only when the smallest value is one: rare).
+        let zeros = if lowest == 0.0 {
+            vals.iter().filter(|v| **v == 0.0).count() as u64
+        } else {
+            0
+        };
+        // Edges `<= x` for a finite `x >= 0`: the slot of `x`, or none for zero.
+        let edges_below = |x: f64| if x == 0.0 { 0 } else { bins.slot(x) };
+        let (lo, hi) = (edges_below(lowest), edges_below(highest));
+        // `ge(k)`: finite values `>= E_k` (NaN fails the comparison, infinity the second).
+        let ge = |k: usize| -> u64 {
+            if k < lo {
+                finite
+            } else if k >= hi {
+                0
             } else {
-                pending += 1;
+                let edge = bins.edge_at[k];
+                vals.iter()
+                    .map(|v| {
+                        let x = v.abs();
+                        u64::from(x >= edge && x < f64::INFINITY)
+                    })
+                    .sum::<u64>()
             }
-            below += u64::from(x < threshold);
+        };
+        let mut above = finite;
+        for slot in lo..=hi {
+            let next = ge(slot);
+            self.hist[slot] += above - next;
+            above = next;
         }
-        self.hist[slot] += pending;
+        // Zeros are below every edge, so they were counted as underflow.
+        self.hist[0] -= zeros;
         self.hist[bins.bins as usize + 2] += zeros;
         if below > 0 {
             self.below_count += below;
@@ -732,23 +782,6 @@ impl Acc {
                 self.max = Some((key, vals[t]));
             }
         }
-    }
-
-    /// Books `pending` values in `slot` and returns the slot of `x` (finite, > 0) with its
-    /// range: the rare path of [`Acc::add_run`], kept out of its loop.
-    #[cold]
-    #[inline(never)]
-    fn switch_slot(
-        &mut self,
-        bins: &HistBins,
-        slot: usize,
-        pending: u64,
-        x: f64,
-    ) -> (usize, f64, f64) {
-        self.hist[slot] += pending;
-        let slot = bins.slot(x);
-        let (floor, ceiling) = bins.range(slot);
-        (slot, floor, ceiling)
     }
 
     /// [`Acc::add_pair`] for the pairs `(first + t, first + t + stride)` along `axis`, with
@@ -897,6 +930,9 @@ fn best_halo(strides: &[u64], chunk: u64, max_halo: u64) -> u64 {
         .unwrap_or(0)
 }
 
+/// Longest last grid axis whose joint values a worker keeps for every row.
+const ROW_CACHE: u64 = 1 << 16;
+
 /// One worker's reusable buffers and accumulator.
 struct Worker<'a, K: Kinematics + ?Sized> {
     robot: &'a K,
@@ -910,9 +946,14 @@ struct Worker<'a, K: Kinematics + ?Sized> {
     /// `det J` of the same indices when the measure is not `det` (sign changes).
     dets: Vec<f64>,
     held: (u64, u64),
-    /// [`sign_class`] of each held `det J` (only with sign changes).
+    /// [`sign_class`] of each held `det J` (only with sign changes, and only when
+    /// `mixed_signs`; empty otherwise).
     classes: Vec<u8>,
+    /// Whether the held `det J` values include both a positive and a negative one.
+    mixed_signs: bool,
     q: Vec<f64>,
+    /// Joint values of the last axis: all of them (`ROW_CACHE`), or the run being evaluated.
+    row: Vec<f64>,
     digits: Vec<u64>,
     acc: Acc,
 }
@@ -962,11 +1003,23 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
             self.vals.resize(at + run as usize, 0.0);
             let mut d = d0 as f64;
             if self.plain_det {
-                for out in &mut self.vals[at..] {
-                    self.q[joint] = value(d);
-                    *out = self.robot.det_unchecked(&self.q);
-                    d += 1.0;
-                }
+                // The row's joint values, then one `det_along` call (see its docs: the
+                // other joints' terms are computed once per row).
+                // Every row of a short last axis has the same joint values: computed once
+                // per worker; a long one's run by run.
+                let values = if last.count <= ROW_CACHE {
+                    if self.row.len() as u64 != last.count {
+                        self.row.clear();
+                        self.row.extend((0..last.count).map(|t| value(t as f64)));
+                    }
+                    &self.row[d0 as usize..(d0 + run) as usize]
+                } else {
+                    self.row.clear();
+                    self.row.extend((0..run).map(|t| value(d + t as f64)));
+                    &self.row[..]
+                };
+                self.robot
+                    .det_along(&self.q, joint, values, &mut self.vals[at..]);
             } else {
                 for out in &mut self.vals[at..] {
                     self.q[joint] = value(d);
@@ -1030,9 +1083,12 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
                 self.dets.copy_within(skip..skip + keep, 0);
                 self.dets.truncate(keep);
             }
-            if pairs {
+            // Classes exist only for a buffer with mixed signs (see below).
+            if pairs && self.classes.len() >= skip + keep {
                 self.classes.copy_within(skip..skip + keep, 0);
                 self.classes.truncate(keep);
+            } else {
+                self.classes.clear();
             }
             keep as u64
         } else {
@@ -1052,9 +1108,17 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
             } else {
                 &self.vals
             };
-            let known = self.classes.len();
-            self.classes
-                .extend(signs[known..].iter().map(|&v| sign_class(v)));
+            // A pair changes sign only if one value is > 0 and the other < 0: a buffer
+            // without both (the common case: a singular surface crosses few chunks) has no
+            // sign change among its held pairs, and needs no classes.
+            self.mixed_signs = mixed_signs(signs);
+            if self.mixed_signs {
+                let known = self.classes.len();
+                self.classes
+                    .extend(signs[known..].iter().map(|&v| sign_class(v)));
+            } else {
+                self.classes.clear();
+            }
         }
         self.held = (lo, ext);
         self.account(lo, hi, ext, pairs, threshold, bins);
@@ -1114,7 +1178,7 @@ impl<K: Kinematics + ?Sized> Worker<'_, K> {
                     } else {
                         &self.vals
                     };
-                    if held > 0 {
+                    if held > 0 && self.mixed_signs {
                         let up = k + stride as usize;
                         let classes = &self.classes;
                         self.acc.add_pairs(
@@ -1272,7 +1336,9 @@ pub fn scan<K: Kinematics + ?Sized>(
                 dets: Vec::new(),
                 held: (0, 0),
                 classes: Vec::new(),
+                mixed_signs: false,
                 q: vec![0.0; model.dof()],
+                row: Vec::new(),
                 digits: Vec::with_capacity(naxes),
                 acc: Acc::new(opts, naxes),
             },
@@ -1843,6 +1909,72 @@ mod tests {
                         "split {split}, {spec:?}"
                     );
                 }
+            }
+        }
+    }
+
+    /// Rows spanning many histogram edges (a sweep over 30 decades, the edges themselves and
+    /// their neighbours, zeros, NaN and infinities sprinkled in): the edge-count histogram of
+    /// [`Acc::add_run`] equals the slot-by-slot one of [`Acc::add_point`].
+    #[test]
+    fn add_run_equals_add_point_on_rows_across_many_edges() {
+        for spec in [
+            HistogramSpec::default(),
+            HistogramSpec {
+                log10_min: -9.0,
+                log10_max: 1.0,
+                bins: 900,
+            },
+            HistogramSpec {
+                log10_min: -3.0,
+                log10_max: -2.0,
+                bins: 1,
+            },
+        ] {
+            let opts = ScanOptions {
+                threshold: 1e-4,
+                max_listed: 5,
+                histogram: spec,
+                ..ScanOptions::default()
+            };
+            let bins = HistBins::new(&spec);
+            let mut vals: Vec<f64> = (0..2000)
+                .map(|t| {
+                    let v = 10f64.powf(-22.0 + 0.015 * f64::from(t));
+                    if t % 3 == 0 { -v } else { v }
+                })
+                .collect();
+            for b in 0..=spec.bins {
+                let e = spec.linear_edge(b);
+                vals.extend([
+                    e,
+                    -e,
+                    f64::from_bits(e.to_bits() - 1),
+                    f64::from_bits(e.to_bits() + 1),
+                ]);
+            }
+            for (t, special) in [0.0, -0.0, f64::NAN, f64::INFINITY, -f64::INFINITY]
+                .into_iter()
+                .enumerate()
+            {
+                vals.insert(37 * t + 11, special);
+                vals.insert(vals.len() - 5 * t, special);
+            }
+            for row in [1usize, 3, 7, 101, 4096] {
+                let mut run = Acc::new(&opts, 1);
+                let mut point = Acc::new(&opts, 1);
+                for (r, chunk) in vals.chunks(row).enumerate() {
+                    let first = (r * row) as u64;
+                    run.add_run(first, chunk, opts.threshold, &bins);
+                    for (t, &v) in chunk.iter().enumerate() {
+                        point.add_point(first + t as u64, v, opts.threshold, &bins);
+                    }
+                }
+                assert_eq!(
+                    point_summary(run),
+                    point_summary(point),
+                    "row {row}, {spec:?}"
+                );
             }
         }
     }

@@ -36,12 +36,16 @@ impl<const N: usize> Lu<N> {
             }
             lu.swap(k, p);
             perm.swap(k, p);
-            for i in k + 1..N {
-                let f = lu[i][k] / pivot;
-                lu[i][k] = f;
+            // The pivot row and the rows below it, borrowed apart so that the update
+            // vectorises.
+            let (top, below) = lu.split_at_mut(k + 1);
+            let pivot_row = &top[k];
+            for row in below.iter_mut() {
+                let f = row[k] / pivot;
+                row[k] = f;
                 if f != 0.0 {
-                    for j in k + 1..N {
-                        lu[i][j] -= f * lu[k][j];
+                    for (x, &u) in row[k + 1..].iter_mut().zip(&pivot_row[k + 1..]) {
+                        *x -= f * u;
                     }
                 }
             }
@@ -62,6 +66,38 @@ impl<const N: usize> Lu<N> {
                 x[i] -= self.lu[i][j] * x[j];
             }
             x[i] /= self.lu[i][i];
+        }
+        x
+    }
+
+    /// `A⁻¹ B` for the `M` columns of `b` (row-major `N×M`) at once: each column gets exactly
+    /// the operations of [`Lu::solve`] in the same order (so the same bits), with the loops
+    /// over the columns innermost, where they vectorise.
+    pub(crate) fn solve_many<const M: usize>(&self, b: &[[f64; M]; N]) -> [[f64; M]; N] {
+        let mut x: [[f64; M]; N] = std::array::from_fn(|i| b[self.perm[i]]);
+        for i in 0..N {
+            let (done, rest) = x.split_at_mut(i);
+            let xi = &mut rest[0];
+            for (j, xj) in done.iter().enumerate() {
+                let l = self.lu[i][j];
+                for (v, w) in xi.iter_mut().zip(xj) {
+                    *v -= l * w;
+                }
+            }
+        }
+        for i in (0..N).rev() {
+            let (head, done) = x.split_at_mut(i + 1);
+            let xi = &mut head[i];
+            for (j, xj) in done.iter().enumerate() {
+                let u = self.lu[i][i + 1 + j];
+                for (v, w) in xi.iter_mut().zip(xj) {
+                    *v -= u * w;
+                }
+            }
+            let d = self.lu[i][i];
+            for v in xi.iter_mut() {
+                *v /= d;
+            }
         }
         x
     }
@@ -103,18 +139,22 @@ pub(crate) fn quadratic_eigenvalues(
         return None;
     }
     // The lower block rows [−A⁻¹C, −A⁻¹B] of the companion matrix [[0, I], [X, Y]].
-    let mut low = [[0.0f64; N2]; 12];
-    for j in 0..12 {
-        let bj: [f64; 12] = std::array::from_fn(|i| b[i * 12 + j]);
-        let cj: [f64; 12] = std::array::from_fn(|i| c[i * 12 + j]);
-        let xb = lu.solve(&bj);
-        let xc = lu.solve(&cj);
-        for i in 0..12 {
-            low[i][j] = -xc[i];
-            low[i][12 + j] = -xb[i];
-        }
-    }
-    if low.iter().flatten().any(|v| !v.is_finite()) {
+    // Right-hand sides [C, B], solved together.
+    let rhs: [[f64; N2]; 12] = std::array::from_fn(|i| {
+        std::array::from_fn(|j| {
+            if j < 12 {
+                c[i * 12 + j]
+            } else {
+                b[i * 12 + j - 12]
+            }
+        })
+    });
+    let low: [[f64; N2]; 12] = lu.solve_many(&rhs).map(|row| row.map(|v| -v));
+    if low
+        .as_flattened()
+        .iter()
+        .fold(false, |bad, v| bad | !v.is_finite())
+    {
         return None;
     }
     if let Some(d) = deflation
@@ -160,6 +200,8 @@ pub(crate) struct Deflation {
     base_w: [[f64; KEPT]; KEPT],
     /// The same for `Wᵀ C V`.
     base_v: [[f64; DEFLATED]; KEPT],
+    /// The lower halves of the complement's basis, transposed: `w_low_t[k][i] = w_i[12 + k]`.
+    w_low_t: [[f64; KEPT]; 12],
 }
 
 impl Deflation {
@@ -240,11 +282,13 @@ impl Deflation {
         let upper = |a: &[f64; N2], b: &[f64; N2]| (0..12).map(|k| a[k] * b[12 + k]).sum::<f64>();
         let base_w = std::array::from_fn(|i| std::array::from_fn(|j| upper(&w[i], &w[j])));
         let base_v = std::array::from_fn(|i| std::array::from_fn(|j| upper(&w[i], &v[j])));
+        let w_low_t = std::array::from_fn(|k| std::array::from_fn(|i| w[i][12 + k]));
         Some(Deflation {
             v,
             w,
             base_w,
             base_v,
+            w_low_t,
         })
     }
 
@@ -253,25 +297,55 @@ impl Deflation {
     /// norm).
     fn reduce(&self, low: &[[f64; N2]; 12]) -> Option<[[f64; KEPT]; KEPT]> {
         // `w_iᵀ C x = Σ_{k<12} w_i[k] x[12 + k] + Σ_{k<12} w_i[12 + k] (low x)[k]`: the first
-        // sum is precomputed, the second needs `low x` (12 entries).
+        // sum is precomputed, the second needs `low x` (12 entries). Each sum is accumulated
+        // in index order from the neutral element of `f64: Sum` (so it has the bits of the
+        // plain `.sum()`), several side by side so that the loops vectorise.
+        let zero: f64 = std::iter::empty::<f64>().sum();
+        let low_t: [[f64; 12]; N2] = std::array::from_fn(|k| std::array::from_fn(|i| low[i][k]));
         let low_times = |x: &[f64; N2]| -> [f64; 12] {
-            std::array::from_fn(|i| (0..N2).map(|k| low[i][k] * x[k]).sum())
+            let mut acc = [zero; 12];
+            for (col, &xk) in low_t.iter().zip(x) {
+                for (a, &l) in acc.iter_mut().zip(col) {
+                    *a += l * xk;
+                }
+            }
+            acc
         };
-        let lower =
-            |wi: &[f64; N2], lx: &[f64; 12]| -> f64 { (0..12).map(|k| wi[12 + k] * lx[k]).sum() };
-        let norm = low.iter().flatten().fold(1.0f64, |m, v| m.max(v.abs()));
+        // `lower(lx)[i] = Σ_k w_i[12 + k] lx[k]` for every `i`.
+        let lower = |lx: &[f64; 12]| -> [f64; KEPT] {
+            let mut acc = [zero; KEPT];
+            for (row, &lk) in self.w_low_t.iter().zip(lx) {
+                for (a, &w) in acc.iter_mut().zip(row) {
+                    *a += w * lk;
+                }
+            }
+            acc
+        };
+        // Largest |entry| (the entries are finite): max is exact, so lanes change nothing.
+        let mut lanes = [1.0f64; 4];
+        for quad in low.as_flattened().chunks_exact(4) {
+            for (m, v) in lanes.iter_mut().zip(quad) {
+                let a = v.abs();
+                *m = if a > *m { a } else { *m };
+            }
+        }
+        let norm = lanes.into_iter().fold(1.0f64, f64::max);
         for (j, x) in self.v.iter().enumerate() {
-            let lx = low_times(x);
-            for (i, wi) in self.w.iter().enumerate() {
-                if (self.base_v[i][j] + lower(wi, &lx)).abs() > 1e-10 * norm {
+            let lv = lower(&low_times(x));
+            for (i, l) in lv.iter().enumerate() {
+                if (self.base_v[i][j] + l).abs() > 1e-10 * norm {
                     return None;
                 }
             }
         }
-        let lw: [[f64; 12]; KEPT] = std::array::from_fn(|j| low_times(&self.w[j]));
-        Some(std::array::from_fn(|i| {
-            std::array::from_fn(|j| self.base_w[i][j] + lower(&self.w[i], &lw[j]))
-        }))
+        let mut out = [[0.0; KEPT]; KEPT];
+        for (j, wj) in self.w.iter().enumerate() {
+            let lw = lower(&low_times(wj));
+            for (i, row) in out.iter_mut().enumerate() {
+                row[j] = self.base_w[i][j] + lw[i];
+            }
+        }
+        Some(out)
     }
 }
 
@@ -280,12 +354,14 @@ impl Deflation {
 #[inline(never)]
 pub(crate) fn factor_with_rcond(a: &[f64; 144]) -> Option<(Lu<12>, f64)> {
     let lu = Lu::<12>::new(to_rows::<12>(a))?;
+    let identity: [[f64; 12]; 12] =
+        std::array::from_fn(|i| std::array::from_fn(|j| if i == j { 1.0 } else { 0.0 }));
+    let inverse = lu.solve_many(&identity);
     let mut norm_a = 0.0f64;
     let mut norm_inv = 0.0f64;
     for j in 0..12 {
         norm_a = norm_a.max((0..12).map(|i| a[i * 12 + j].abs()).sum());
-        let e: [f64; 12] = std::array::from_fn(|i| if i == j { 1.0 } else { 0.0 });
-        norm_inv = norm_inv.max(lu.solve(&e).iter().map(|v| v.abs()).sum());
+        norm_inv = norm_inv.max((0..12).map(|i| inverse[i][j].abs()).sum());
     }
     let rc = 1.0 / (norm_a * norm_inv);
     Some((lu, if rc.is_finite() { rc } else { 0.0 }))
@@ -325,8 +401,9 @@ fn hessenberg<const N: usize>(a: &mut [[f64; N]; N]) {
                 if y != 0.0 {
                     let y = y / x;
                     a[i][m - 1] = 0.0;
-                    for j in m..N {
-                        a[i][j] -= y * a[m][j];
+                    let [pivot_row, row_i] = a.get_disjoint_mut([m, i]).expect("m < i < N");
+                    for (v, &u) in row_i[m..].iter_mut().zip(&pivot_row[m..]) {
+                        *v -= y * u;
                     }
                     for row in a.iter_mut() {
                         row[m] += y * row[i];
@@ -480,23 +557,30 @@ fn hqr<const N: usize>(a: &mut [[f64; N]; N]) -> Option<[(f64, f64); N]> {
                         let [r0, r1, r2] = a
                             .get_disjoint_mut([k, k + 1, k + 2])
                             .expect("distinct rows in range");
-                        for j in k..=n {
-                            let pp = r0[j] + q * r1[j] + r * r2[j];
-                            r2[j] -= pp * zz;
-                            r1[j] -= pp * yy;
-                            r0[j] -= pp * xx;
+                        // Zipped slices (no inclusive range, no index): the loop vectorises.
+                        let (r0, r1, r2) = (&mut r0[k..=n], &mut r1[k..=n], &mut r2[k..=n]);
+                        for ((a0, a1), a2) in r0.iter_mut().zip(r1.iter_mut()).zip(r2.iter_mut()) {
+                            let pp = *a0 + q * *a1 + r * *a2;
+                            *a2 -= pp * zz;
+                            *a1 -= pp * yy;
+                            *a0 -= pp * xx;
                         }
                         for row in &mut a[l..=mmin] {
-                            let pp = xx * row[k] + yy * row[k + 1] + zz * row[k + 2];
-                            row[k + 2] -= pp * r;
-                            row[k + 1] -= pp * q;
-                            row[k] -= pp;
+                            let t = &mut row[k..k + 3];
+                            let pp = xx * t[0] + yy * t[1] + zz * t[2];
+                            t[2] -= pp * r;
+                            t[1] -= pp * q;
+                            t[0] -= pp;
                         }
                     } else {
-                        for j in k..=n {
-                            let pp = a[k][j] + q * a[k + 1][j];
-                            a[k + 1][j] -= pp * yy;
-                            a[k][j] -= pp * xx;
+                        let [r0, r1] = a
+                            .get_disjoint_mut([k, k + 1])
+                            .expect("distinct rows in range");
+                        let (r0, r1) = (&mut r0[k..=n], &mut r1[k..=n]);
+                        for (a0, a1) in r0.iter_mut().zip(r1.iter_mut()) {
+                            let pp = *a0 + q * *a1;
+                            *a1 -= pp * yy;
+                            *a0 -= pp * xx;
                         }
                         for row in &mut a[l..=mmin] {
                             let pp = xx * row[k] + yy * row[k + 1];
@@ -523,10 +607,12 @@ fn hqr<const N: usize>(a: &mut [[f64; N]; N]) -> Option<[(f64, f64); N]> {
 
 /// Householder QR with column pivoting of an `R×C` matrix (`R ≥ C`): `A P = Q R`. The
 /// reflectors are kept (below the diagonal, heads and factors apart) so that `Q` and `Qᵀ`
-/// can be applied.
+/// can be applied. Stored by columns, so that the reflector updates run over contiguous
+/// memory.
 pub(crate) struct Qr<const R: usize, const C: usize> {
-    /// `R` on and above the diagonal, reflector tails below.
-    a: [[f64; C]; R],
+    /// Column `j` of the factored matrix: `R` on and above the diagonal, reflector tails
+    /// below.
+    cols: [[f64; R]; C],
     /// Reflector heads `v[k][k]`.
     head: [f64; C],
     /// Reflector factors `β` (`H = I − β v vᵀ`; 0 for a skipped column).
@@ -536,25 +622,25 @@ pub(crate) struct Qr<const R: usize, const C: usize> {
 }
 
 impl<const R: usize, const C: usize> Qr<R, C> {
+    /// Factors `a` (row-major).
     #[inline(never)]
-    pub(crate) fn new(mut a: [[f64; C]; R]) -> Qr<R, C> {
+    pub(crate) fn new(a: [[f64; C]; R]) -> Qr<R, C> {
+        let mut cols: [[f64; R]; C] = std::array::from_fn(|j| std::array::from_fn(|i| a[i][j]));
         let mut head = [0.0; C];
         let mut beta = [0.0; C];
         let mut perm: [usize; C] = std::array::from_fn(|j| j);
         for k in 0..C {
             // Pivot: the remaining column of largest norm (recomputed: exact, and cheap here).
             let mut best = (k, -1.0);
-            for j in k..C {
-                let n: f64 = (k..R).map(|i| a[i][j] * a[i][j]).sum();
+            for (j, col) in cols.iter().enumerate().skip(k) {
+                let n: f64 = col[k..].iter().map(|v| v * v).sum();
                 if n > best.1 {
                     best = (j, n);
                 }
             }
             let (p, norm2) = best;
             if p != k {
-                for row in a.iter_mut() {
-                    row.swap(k, p);
-                }
+                cols.swap(k, p);
                 perm.swap(k, p);
             }
             let alpha = norm2.sqrt();
@@ -563,7 +649,9 @@ impl<const R: usize, const C: usize> Qr<R, C> {
                 beta[k] = 0.0;
                 continue;
             }
-            let x0 = a[k][k];
+            let (done, rest) = cols.split_at_mut(k + 1);
+            let v = &mut done[k];
+            let x0 = v[k];
             let rkk = -alpha.copysign(x0);
             let v0 = x0 - rkk;
             // vᵀv = v0² + (alpha² − x0²).
@@ -571,21 +659,22 @@ impl<const R: usize, const C: usize> Qr<R, C> {
             let b = if vtv > 0.0 { 2.0 / vtv } else { 0.0 };
             head[k] = v0;
             beta[k] = b;
-            a[k][k] = rkk;
-            for j in k + 1..C {
-                let mut w = v0 * a[k][j];
-                for i in k + 1..R {
-                    w += a[i][k] * a[i][j];
+            v[k] = rkk;
+            let tail = &v[k + 1..];
+            for col in rest.iter_mut() {
+                let mut w = v0 * col[k];
+                for (t, c) in tail.iter().zip(&col[k + 1..]) {
+                    w += t * c;
                 }
                 let w = b * w;
-                a[k][j] -= w * v0;
-                for i in k + 1..R {
-                    a[i][j] -= w * a[i][k];
+                col[k] -= w * v0;
+                for (c, t) in col[k + 1..].iter_mut().zip(tail) {
+                    *c -= w * t;
                 }
             }
         }
         Qr {
-            a,
+            cols,
             head,
             beta,
             perm,
@@ -594,12 +683,12 @@ impl<const R: usize, const C: usize> Qr<R, C> {
 
     /// `|R_kk|`.
     pub(crate) fn diag(&self, k: usize) -> f64 {
-        self.a[k][k].abs()
+        self.cols[k][k].abs()
     }
 
     /// `R_ij` (`i ≤ j`).
     pub(crate) fn r(&self, i: usize, j: usize) -> f64 {
-        self.a[i][j]
+        self.cols[j][i]
     }
 
     fn reflect(&self, k: usize, x: &mut [f64; R]) {
@@ -607,14 +696,15 @@ impl<const R: usize, const C: usize> Qr<R, C> {
         if b == 0.0 {
             return;
         }
+        let v = &self.cols[k];
         let mut w = self.head[k] * x[k];
         for i in k + 1..R {
-            w += self.a[i][k] * x[i];
+            w += v[i] * x[i];
         }
         let w = b * w;
         x[k] -= w * self.head[k];
         for i in k + 1..R {
-            x[i] -= w * self.a[i][k];
+            x[i] -= w * v[i];
         }
     }
 
@@ -655,32 +745,38 @@ pub(crate) struct NullSpace {
 pub(crate) fn null_space(m: &[f64; 144]) -> NullSpace {
     let qr = Qr::<12, 12>::new(to_rows::<12>(m));
     let r0 = qr.diag(0).max(f64::MIN_POSITIVE);
-    // Solves the first `rows` rows of R z = 0 for z[..rows], with z[rows..] given.
-    let back = |rows: usize, tail: &[f64]| -> [f64; 12] {
-        let mut z = [0.0; 12];
-        z[rows..].copy_from_slice(tail);
-        for i in (0..rows).rev() {
-            let mut s = 0.0;
-            for j in i + 1..12 {
-                s += qr.r(i, j) * z[j];
-            }
+    // Solves the first `rows[v]` rows of R z_v = 0 for z_v[..rows[v]], with the rest of z_v
+    // given, for the three vectors side by side (each in the order of a plain back
+    // substitution), then unpivots and normalises them.
+    let back = |rows: [usize; 3], mut z: [[f64; 12]; 3]| -> [[f64; 12]; 3] {
+        let top = rows.iter().copied().max().unwrap_or(0);
+        for i in (0..top).rev() {
             let d = qr.r(i, i);
-            z[i] = if d != 0.0 { -s / d } else { 0.0 };
+            for (zv, &rv) in z.iter_mut().zip(&rows) {
+                if i < rv {
+                    let mut s = 0.0;
+                    for j in i + 1..12 {
+                        s += qr.r(i, j) * zv[j];
+                    }
+                    zv[i] = if d != 0.0 { -s / d } else { 0.0 };
+                }
+            }
         }
-        let mut x = [0.0; 12];
-        for (k, &p) in qr.perm.iter().enumerate() {
-            x[p] = z[k];
-        }
-        let n = x.iter().map(|v| v * v).sum::<f64>().sqrt();
-        if n > 0.0 && n.is_finite() {
-            x.map(|v| v / n)
-        } else {
-            [0.0; 12]
-        }
+        z.map(|zv| {
+            let mut x = [0.0; 12];
+            for (k, &p) in qr.perm.iter().enumerate() {
+                x[p] = zv[k];
+            }
+            let n = x.iter().map(|v| v * v).sum::<f64>().sqrt();
+            if n > 0.0 && n.is_finite() {
+                x.map(|v| v / n)
+            } else {
+                [0.0; 12]
+            }
+        })
     };
-    let first = back(11, &[1.0]);
-    let a = back(10, &[1.0, 0.0]);
-    let b = back(10, &[0.0, 1.0]);
+    let unit = |k: usize| -> [f64; 12] { std::array::from_fn(|i| if i == k { 1.0 } else { 0.0 }) };
+    let [first, a, b] = back([11, 10, 10], [unit(11), unit(10), unit(11)]);
     // The member of span{a, b} orthogonal to `first`.
     let pick = if a.iter().zip(&first).map(|(x, y)| x * y).sum::<f64>().abs()
         < b.iter().zip(&first).map(|(x, y)| x * y).sum::<f64>().abs()

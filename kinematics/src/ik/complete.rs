@@ -161,6 +161,7 @@
 
 use nalgebra::{Matrix2, Matrix4, Vector2, Vector3};
 
+use crate::ik::articulated_poly;
 use crate::ik::closed_form;
 use crate::ik::numeric::{self, NumericOptions, insert_distinct};
 use crate::ik::set::sort_lexicographic;
@@ -209,6 +210,12 @@ pub enum Reduction {
     /// Articulated: interval subdivision + Krawczyk on `(θ1, θ2 + θ3)` for each offset class,
     /// and on the blow-up chart `(r, φ)` around the wrist singularity.
     Subdivision,
+    /// Articulated: every real root of one trigonometric polynomial in θ1
+    /// ([`crate::ik::articulated_poly`]), isolated with a certificate.
+    ThetaPolynomial {
+        /// Trigonometric degree of the polynomial.
+        degree: usize,
+    },
 }
 
 impl std::fmt::Display for Reduction {
@@ -218,6 +225,9 @@ impl std::fmt::Display for Reduction {
             Reduction::Explicit => f.write_str("explicit reduction"),
             Reduction::Polynomial { degree } => write!(f, "polynomial of degree {degree}"),
             Reduction::Subdivision => f.write_str("interval subdivision"),
+            Reduction::ThetaPolynomial { degree } => {
+                write!(f, "θ1 trigonometric polynomial of degree {degree}")
+            }
         }
     }
 }
@@ -252,6 +262,9 @@ pub struct CompleteSolve {
     pub capped: bool,
     /// Chart-1 boxes handed to the wrist-singularity chart (articulated only).
     pub excluded_by_n: usize,
+    /// Articulated: why the θ1 polynomial ([`crate::ik::articulated_poly`]) was not used and
+    /// the interval subdivision ran instead (`None` when it was used, or not tried).
+    pub polynomial_gave_up: Option<String>,
 }
 
 impl CompleteSolve {
@@ -2017,6 +2030,54 @@ fn articulated(
     Ok(out)
 }
 
+/// The articulated arm by the θ1 polynomial ([`crate::ik::articulated_poly`]): every
+/// certified root becomes one candidate, finished as the subdivision's are. `Ok(Err(reason))`
+/// when the polynomial path gives up (its own [`articulated_poly::GiveUp`], or a certified
+/// root that yields no FK-verified solution): the caller then runs the subdivision, so an
+/// answer from here is complete whenever it is returned.
+fn articulated_polynomial(
+    setup: &Setup<'_>,
+    stats: &mut CompleteSolve,
+) -> Result<Result<(), String>, IkError> {
+    let ArmLengths::Articulated { l1, l2, l3 } = setup.structure.arm.lengths else {
+        return Err(IkError::Unsupported(
+            "articulated arm without lengths".into(),
+        ));
+    };
+    let lengths = articulated_poly::ArticulatedLengths {
+        l1,
+        l2,
+        l3,
+        l: setup.l,
+    };
+    let p = [setup.p.x, setup.p.y, setup.p.z];
+    let y = [setup.y.x, setup.y.y, setup.y.z];
+    let mut roots = [articulated_poly::ArmRoot {
+        x: [0.0; 3],
+        sigma: 0.0,
+    }; articulated_poly::MAX_ROOTS];
+    let n = match articulated_poly::roots(&p, &y, &lengths, &mut roots) {
+        Ok(n) => n,
+        Err(why) => return Ok(Err(why.to_string())),
+    };
+    stats.reduction = Reduction::ThetaPolynomial {
+        degree: articulated_poly::H_DEGREE,
+    };
+    stats.reduced_roots = n;
+    stats.certified_roots = n;
+    for r in &roots[..n] {
+        let before = stats.solutions.len() + stats.singular_continua.len();
+        finish(setup, &[Candidate::isolated(r.x)], stats)?;
+        if stats.solutions.len() + stats.singular_continua.len() == before {
+            return Ok(Err(format!(
+                "the certified root θ1 = {:.12} of the θ1 polynomial gave no new FK-verified solution",
+                r.x[0]
+            )));
+        }
+    }
+    Ok(Ok(()))
+}
+
 // ---------------------------------------------------------------------------------------
 // Public API.
 // ---------------------------------------------------------------------------------------
@@ -2055,7 +2116,7 @@ impl CompleteSolver<'_> {
         target: &Matrix4<f64>,
         known: [bool; 4],
     ) -> Result<CompleteSolve, IkError> {
-        self.solve_domain(target, known, true)
+        self.solve_domain(target, known, true, true)
     }
 
     /// [`CompleteSolver::solve`] over the whole articulated search domain (every θ1 arc
@@ -2063,7 +2124,15 @@ impl CompleteSolver<'_> {
     /// reachable elbows ([`CompleteSolver::solve`] uses them). Slower; kept as an independent
     /// check of the restricted domain.
     pub fn solve_full_domain(&self, target: &Matrix4<f64>) -> Result<CompleteSolve, IkError> {
-        self.solve_domain(target, [false; 4], false)
+        self.solve_domain(target, [false; 4], false, false)
+    }
+
+    /// Today's articulated method alone: [`CompleteSolver::solve`] with the interval
+    /// subdivision (restricted domain) and never the θ1 polynomial. Kept as an independent
+    /// reference for the polynomial path (the tests compare the two); the other arms as
+    /// [`CompleteSolver::solve`].
+    pub fn solve_subdivision(&self, target: &Matrix4<f64>) -> Result<CompleteSolve, IkError> {
+        self.solve_domain(target, [false; 4], true, false)
     }
 
     fn solve_domain(
@@ -2071,6 +2140,7 @@ impl CompleteSolver<'_> {
         target: &Matrix4<f64>,
         known: [bool; 4],
         restrict: bool,
+        polynomial_first: bool,
     ) -> Result<CompleteSolve, IkError> {
         let skip = known
             .iter()
@@ -2091,6 +2161,7 @@ impl CompleteSolver<'_> {
             singular_continua: Vec::new(),
             capped: false,
             excluded_by_n: 0,
+            polynomial_gave_up: None,
         };
         if setup.l == 0.0 {
             // Decoupled: the closed form is complete (every arm branch × every wrist solution).
@@ -2116,6 +2187,16 @@ impl CompleteSolver<'_> {
                 c
             }
             ArmSolver::Articulated => {
+                if polynomial_first {
+                    let mut poly = stats.clone();
+                    match articulated_polynomial(&setup, &mut poly)? {
+                        Ok(()) => {
+                            sort_lexicographic(&mut poly.solutions);
+                            return Ok(poly);
+                        }
+                        Err(reason) => stats.polynomial_gave_up = Some(reason),
+                    }
+                }
                 stats.reduction = Reduction::Subdivision;
                 articulated(&setup, &mut stats, skip, restrict)?
             }

@@ -6,6 +6,7 @@
 //! (radians / metres).
 
 pub mod arm;
+pub mod articulated_poly;
 pub mod closed_form;
 pub mod complete;
 pub mod general6r;

@@ -1,0 +1,958 @@
+//! The articulated offset-DUJ arm reduced to **one trigonometric polynomial in θ1**, and a
+//! certified isolation of all of its real roots on the circle.
+//!
+//! # The elimination
+//! Frame 0 (before the first DH row), `P` the commanded `{H}` origin, `ŷ` its y axis (unit),
+//! arm lengths `L1, L2, L3` of Table A.6 and the wrist offset `L`. With
+//! `e = (c1, s1, 0)`, `e⊥ = (−s1, c1, 0)`, `ẑ_F = (c1 cψ, s1 cψ, sψ)` (`ψ = θ2 + θ3`), the
+//! forearm origin of offset class `σ` is `W = P − k (ẑ_F + ŷ)`, `k = σ L / |ẑ_F + ŷ|`
+//! ([`crate::ik::complete`]'s chart 1). With the degree-1 trigonometric polynomials in θ1
+//!
+//! ```text
+//! A = e⊥·P,  B = e·ŷ,  C = e⊥·ŷ,  a = e·P − L1,   and the constants b = P_z, y_z = ŷ_z,
+//! ```
+//!
+//! `g1 = e⊥·W = A − k C = 0` gives `k = A/C` (so `σ = sign(A/C)`), and `k² (2 + 2 ẑ_F·ŷ) = L²`
+//! with `ẑ_F·ŷ = B cψ + y_z sψ` is
+//!
+//! ```text
+//! (I)   2A²B cψ + 2A² y_z sψ = L²C² − 2A².
+//! ```
+//!
+//! The elbow closes (`|(e·W − L1 − L3 cψ, W_z − L3 sψ)| = L2`) times `C²` is
+//! `(aC − AB)² + (bC − A y_z)² + (A + L3 C)² − L2²C² − 2(A + L3 C)[(aC − AB) cψ + (bC − A y_z) sψ] = 0`;
+//! times `A`, with (I) substituted for `A(B cψ + y_z sψ)` and `B² + C² + y_z² = 1`, it is
+//! divisible by `C`:
+//!
+//! ```text
+//! (II)  2A(A + L3 C)(a cψ + b sψ) = r2,
+//!       r2 = A C (a² + b² − A² + L3² − L2² + L²) − 2A²(aB + b y_z) + L3 L² C².
+//! ```
+//!
+//! Both are linear in `(cψ, sψ)`; by Cramer (one factor `A` removed from each determinant)
+//! `cψ = Xc/Dt`, `sψ = Xs/Dt` with
+//!
+//! ```text
+//! Dt = 4A²(A + L3 C)(bB − y_z a)                      (degree 4),
+//! Xc = 2b Q (A + L3 C) − 2A y_z r2,   Q = L²C² − 2A²   (degree 5),
+//! Xs = 2A B r2 − 2a Q (A + L3 C)                      (degree 6),
+//! ```
+//!
+//! and `cψ² + sψ² = 1` is `F = Xc² + Xs² − Dt² = 0`, degree 12 in θ1. `F` vanishes
+//! identically where `C = 0` (there `(cψ, sψ) = (−B, −y_z)` solves both equations and
+//! `B² + y_z² = 1 − C² = 1`), so `C` divides `F` exactly and
+//!
+//! ```text
+//! H(θ1) = F(θ1) / C(θ1)        (a trigonometric polynomial of degree 11: at most 22 real roots)
+//! ```
+//!
+//! is the univariate equation. Each real root with `C ≠ 0` and `Dt ≠ 0` is exactly one root
+//! `(θ1, ψ, σ)` of the reduced system: (I) and (II) hold, `A ≠ 0` (else (I) forces `C = 0`),
+//! so `k = A/C ≠ 0` and `g1 = g2 = 0`. Conversely every root of the reduced system with
+//! `C ≠ 0` is a root of `H`. The arm follows in closed form:
+//! `θ2 = atan2(W_z − L3 sψ, e·W − L1 − L3 cψ)`, `θ3 = ψ − θ2`.
+//!
+//! # The certificate
+//! The coefficients of `H` are computed in plain `f64` from those of `A, B, C, a` (product to
+//! sum formulas on fixed arrays, then the exact division by `C` in the complex-exponential
+//! form, top-down). The same pipeline run on absolute values gives, per coefficient, a bound
+//! `M_k` on the sum of the magnitudes of every term that entered it, and the rounding error of
+//! the coefficient is taken as at most `COEFF_GAMMA · M_k` (`COEFF_GAMMA` = 1e-12, about 4,500
+//! unit roundoffs, against a pipeline of well under 200 sequential operations per
+//! coefficient: the standard model of floating-point error with a wide margin, not interval
+//! arithmetic). Every value and derivative of `H` is used with that error bound plus a bound
+//! on its own evaluation error.
+//!
+//! The circle is cut into `GRID` arcs. On an arc of half-width `r` around each end point,
+//! Taylor's theorem with the global bound `M3 = Σ k³ (|h_k| + |h'_k|)` on `|H'''|` bounds
+//! `|H|` and `|H'|` from below: an arc where `|H|` stays above its error bound holds no root;
+//! an arc where `|H'|` stays above its error bound with one sign is strictly monotone, so it
+//! holds exactly one root if the end values (beyond their error bound) differ in sign, none
+//! otherwise. Undecided arcs are bisected. An arc narrower than [`MIN_ARC`] undecided (two
+//! roots closer than that: a near-double root, e.g. two solutions merging at a workspace
+//! boundary), a root with `|C|` or `|Dt|` too small to recover from (the `τ = c5 c6 = 0` family
+//! at `C = 0`, where `k = A/C` is ∞), a vanishing `H` (`ŷ` vertical, `P` on the first axis) —
+//! each makes [`roots`] give up with a reason, and the caller (the complete solver) runs the
+//! interval subdivision instead. So an answer from here is certified whenever it is given.
+
+use std::f64::consts::PI;
+
+/// Highest degree of any intermediate trigonometric polynomial (`F`, degree 12).
+const NT: usize = 13;
+
+/// Degree of `H = F / C²` (the nominal degree 10 of the quotient drops to 6: the leading
+/// terms of `F` cancel).
+pub const H_DEGREE: usize = 6;
+
+/// Most real roots of `H` on the circle (`2 · H_DEGREE`).
+pub const MAX_ROOTS: usize = 2 * H_DEGREE;
+
+/// Relative rounding-error bound of a coefficient of `H` (see the module docs).
+const COEFF_GAMMA: f64 = 1e-12;
+
+/// Evaluation-error factor of `H` and its derivatives at a point (cos/sin recurrences and
+/// the sums, relative to the coefficients' magnitudes).
+const EVAL_GAMMA: f64 = 1e-13;
+
+/// Number of arcs of the initial isolation grid when θ1 ranges over the whole circle.
+const GRID: usize = 64;
+
+/// Number of arcs of the initial isolation grid on each of the two arcs `|A| ≤ L`.
+const ARC_GRID: usize = 8;
+
+/// Phase of the grid: generic, so that no root of a pose with "round" angles sits on a grid
+/// point by symmetry.
+const GRID_PHASE: f64 = 0.012_345_678_9;
+
+/// An arc narrower than this (radians) that is still undecided makes [`roots`] give up.
+pub const MIN_ARC: f64 = 1e-9;
+
+/// A root with `|C| < MIN_C · |ŷ_h|` is given up (the offset `k = A/C` is ill-conditioned).
+const MIN_C: f64 = 1e-5;
+
+/// A root with `|Dt|` below this times its magnitude bound is given up.
+const MIN_DT: f64 = 1e-9;
+
+/// A trigonometric polynomial `Σ c_k cos kθ + s_k sin kθ` of degree `n` (`s_0` unused).
+#[derive(Clone, Copy, Debug)]
+struct Tp {
+    c: [f64; NT],
+    s: [f64; NT],
+    n: usize,
+}
+
+/// Magnitude bound of a [`Tp`]: `m_k ≥` the sum of `|c| + |s|` of every term entering
+/// coefficient `k`.
+#[derive(Clone, Copy, Debug)]
+struct Mag {
+    m: [f64; NT],
+    n: usize,
+}
+
+impl Tp {
+    fn cst(x: f64) -> Tp {
+        let mut t = Tp {
+            c: [0.0; NT],
+            s: [0.0; NT],
+            n: 0,
+        };
+        t.c[0] = x;
+        t
+    }
+    /// `c0 + c1 cos θ + s1 sin θ`.
+    fn lin(c0: f64, c1: f64, s1: f64) -> Tp {
+        let mut t = Tp::cst(c0);
+        t.c[1] = c1;
+        t.s[1] = s1;
+        t.n = 1;
+        t
+    }
+    fn add(&self, o: &Tp) -> Tp {
+        let mut t = *self;
+        t.n = self.n.max(o.n);
+        for k in 0..=o.n {
+            t.c[k] += o.c[k];
+            t.s[k] += o.s[k];
+        }
+        t
+    }
+    fn sub(&self, o: &Tp) -> Tp {
+        self.add(&o.scale(-1.0))
+    }
+    fn scale(&self, x: f64) -> Tp {
+        let mut t = *self;
+        for k in 0..=t.n {
+            t.c[k] *= x;
+            t.s[k] *= x;
+        }
+        t
+    }
+    fn mul(&self, o: &Tp) -> Tp {
+        let n = self.n + o.n;
+        debug_assert!(n < NT);
+        let mut t = Tp::cst(0.0);
+        t.n = n;
+        for j in 0..=self.n {
+            let (ac, as_) = (self.c[j], self.s[j]);
+            for k in 0..=o.n {
+                let (bc, bs) = (o.c[k], o.s[k]);
+                // cos j cos k = ½[cos(j+k) + cos(j−k)], sin j sin k = ½[cos(j−k) − cos(j+k)],
+                // cos j sin k = ½[sin(j+k) − sin(j−k)], sin j cos k = ½[sin(j+k) + sin(j−k)].
+                t.c[j + k] += 0.5 * (ac * bc - as_ * bs);
+                t.s[j + k] += 0.5 * (ac * bs + as_ * bc);
+                let dc = 0.5 * (ac * bc + as_ * bs);
+                let ds = 0.5 * (as_ * bc - ac * bs);
+                if j >= k {
+                    t.c[j - k] += dc;
+                    t.s[j - k] += ds;
+                } else {
+                    t.c[k - j] += dc;
+                    t.s[k - j] -= ds;
+                }
+            }
+        }
+        t.s[0] = 0.0;
+        t
+    }
+}
+
+impl Mag {
+    fn of(t: &Tp) -> Mag {
+        let mut m = Mag {
+            m: [0.0; NT],
+            n: t.n,
+        };
+        for k in 0..=t.n {
+            m.m[k] = t.c[k].abs() + t.s[k].abs();
+        }
+        m
+    }
+    fn add(&self, o: &Mag) -> Mag {
+        let mut t = *self;
+        t.n = self.n.max(o.n);
+        for k in 0..=o.n {
+            t.m[k] += o.m[k];
+        }
+        t
+    }
+    fn scale(&self, x: f64) -> Mag {
+        let mut t = *self;
+        for k in 0..=t.n {
+            t.m[k] *= x.abs();
+        }
+        t
+    }
+    fn mul(&self, o: &Mag) -> Mag {
+        let n = self.n + o.n;
+        let mut t = Mag { m: [0.0; NT], n };
+        for j in 0..=self.n {
+            for k in 0..=o.n {
+                let p = 0.5 * self.m[j] * o.m[k];
+                t.m[j + k] += p;
+                t.m[j.abs_diff(k)] += p;
+            }
+        }
+        t
+    }
+}
+
+/// A trigonometric polynomial with its magnitude bound.
+#[derive(Clone, Copy, Debug)]
+struct Tm {
+    t: Tp,
+    m: Mag,
+}
+
+impl Tm {
+    fn exact(t: Tp) -> Tm {
+        Tm { t, m: Mag::of(&t) }
+    }
+    fn add(&self, o: &Tm) -> Tm {
+        Tm {
+            t: self.t.add(&o.t),
+            m: self.m.add(&o.m),
+        }
+    }
+    fn sub(&self, o: &Tm) -> Tm {
+        Tm {
+            t: self.t.sub(&o.t),
+            m: self.m.add(&o.m),
+        }
+    }
+    fn scale(&self, x: f64) -> Tm {
+        Tm {
+            t: self.t.scale(x),
+            m: self.m.scale(x),
+        }
+    }
+    fn mul(&self, o: &Tm) -> Tm {
+        Tm {
+            t: self.t.mul(&o.t),
+            m: self.m.mul(&o.m),
+        }
+    }
+}
+
+/// The articulated robot's constants (Table A.6 lengths and the wrist offset), metres.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArticulatedLengths {
+    /// Shoulder offset `L1`.
+    pub l1: f64,
+    /// Upper-arm length `L2`.
+    pub l2: f64,
+    /// Forearm length `L3`.
+    pub l3: f64,
+    /// DUJ wrist offset `L`.
+    pub l: f64,
+}
+
+/// `H`'s coefficients (degree [`H_DEGREE`]) with their error bounds.
+#[derive(Clone, Copy, Debug)]
+struct HPoly {
+    c: [f64; H_DEGREE + 1],
+    s: [f64; H_DEGREE + 1],
+    /// Error bound of coefficient `k` (of `|Δc_k| + |Δs_k|`).
+    err: [f64; H_DEGREE + 1],
+    /// `Σ k^j (|c_k| + |s_k| + err_k)` for `j = 0..=3`.
+    norms: [f64; 4],
+}
+
+/// Value and first two derivatives of `H` at `θ`, and bounds on their errors.
+#[derive(Clone, Copy, Debug)]
+struct Eval {
+    d: [f64; 3],
+    e: [f64; 3],
+}
+
+impl HPoly {
+    fn eval_with(&self, cs: &[(f64, f64); H_DEGREE + 1]) -> Eval {
+        let (mut v, mut d1, mut d2) = (0.0, 0.0, 0.0);
+        for k in 0..=H_DEGREE {
+            let (ck, sk) = cs[k];
+            let kf = k as f64;
+            let a = self.c[k] * ck + self.s[k] * sk;
+            let b = self.s[k] * ck - self.c[k] * sk;
+            v += a;
+            d1 += kf * b;
+            d2 -= kf * kf * a;
+        }
+        let e0 = self.norms[0] * EVAL_GAMMA;
+        let mut e = [0.0; 3];
+        let mut kp = [0.0; 3];
+        for k in 0..=H_DEGREE {
+            let kf = k as f64;
+            kp[0] += self.err[k];
+            kp[1] += kf * self.err[k];
+            kp[2] += kf * kf * self.err[k];
+        }
+        e[0] = kp[0] + e0;
+        e[1] = kp[1] + self.norms[1] * EVAL_GAMMA;
+        e[2] = kp[2] + self.norms[2] * EVAL_GAMMA;
+        Eval { d: [v, d1, d2], e }
+    }
+
+    fn eval(&self, theta: f64) -> Eval {
+        let (s, c) = theta.sin_cos();
+        let mut cs = [(1.0, 0.0); H_DEGREE + 1];
+        for k in 1..=H_DEGREE {
+            let (pc, ps) = cs[k - 1];
+            cs[k] = (pc * c - ps * s, pc * s + ps * c);
+        }
+        self.eval_with(&cs)
+    }
+}
+
+/// Unit roundoff of `f64` (round to nearest).
+const U: f64 = f64::EPSILON / 2.0;
+
+/// A second-order jet in θ1 (value, first, second derivative) with absolute error bounds
+/// on each component, propagated by running error analysis in the standard model of
+/// floating-point arithmetic (`fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`), second-order terms
+/// included, so the bounds are rigorous for the computed inputs.
+#[derive(Clone, Copy, Debug)]
+struct J {
+    v: [f64; 3],
+    e: [f64; 3],
+}
+
+impl J {
+    /// `c0 + cc cos θ + ss sin θ` from the jets of `cos θ` and `sin θ` (each component of
+    /// which `sin_cos` gives to within 2 units roundoff; the `θ` argument itself is exact).
+    fn lin(c0: f64, cc: f64, ss: f64, cj: &[f64; 3], sj: &[f64; 3]) -> J {
+        let mut j = J {
+            v: [0.0; 3],
+            e: [0.0; 3],
+        };
+        for i in 0..3 {
+            j.v[i] = cc * cj[i] + ss * sj[i];
+            j.e[i] = 4.0 * U * ((cc * cj[i]).abs() + (ss * sj[i]).abs());
+        }
+        j.v[0] += c0;
+        j.e[0] += 2.0 * U * (c0.abs() + j.v[0].abs());
+        j
+    }
+    fn cst(x: f64) -> J {
+        J {
+            v: [x, 0.0, 0.0],
+            e: [U * x.abs(), 0.0, 0.0],
+        }
+    }
+    fn add(&self, o: &J) -> J {
+        let mut j = *self;
+        for i in 0..3 {
+            j.v[i] += o.v[i];
+            j.e[i] += o.e[i] + U * j.v[i].abs();
+        }
+        j
+    }
+    fn sub(&self, o: &J) -> J {
+        let mut j = *self;
+        for i in 0..3 {
+            j.v[i] -= o.v[i];
+            j.e[i] += o.e[i] + U * j.v[i].abs();
+        }
+        j
+    }
+    fn scale(&self, x: f64) -> J {
+        let mut j = *self;
+        for i in 0..3 {
+            j.v[i] *= x;
+            j.e[i] = j.e[i] * x.abs() + U * j.v[i].abs();
+        }
+        j
+    }
+    fn mul(&self, o: &J) -> J {
+        let (a, b) = (&self.v, &o.v);
+        let (ea, eb) = (&self.e, &o.e);
+        // Error of one product x·y with errors ex, ey.
+        let pe = |x: f64, ex: f64, y: f64, ey: f64| x.abs() * ey + y.abs() * ex + ex * ey;
+        let v = [
+            a[0] * b[0],
+            a[1] * b[0] + a[0] * b[1],
+            a[2] * b[0] + 2.0 * a[1] * b[1] + a[0] * b[2],
+        ];
+        let t1 = (a[1] * b[0]).abs() + (a[0] * b[1]).abs();
+        let t2 = (a[2] * b[0]).abs() + 2.0 * (a[1] * b[1]).abs() + (a[0] * b[2]).abs();
+        J {
+            v,
+            e: [
+                pe(a[0], ea[0], b[0], eb[0]) + U * v[0].abs(),
+                pe(a[1], ea[1], b[0], eb[0]) + pe(a[0], ea[0], b[1], eb[1]) + 3.0 * U * t1,
+                pe(a[2], ea[2], b[0], eb[0])
+                    + 2.0 * pe(a[1], ea[1], b[1], eb[1])
+                    + pe(a[0], ea[0], b[2], eb[2])
+                    + 5.0 * U * t2,
+            ],
+        }
+    }
+}
+
+/// `H = F/C²` and its first two derivatives at `θ` from the scalar formulas of the module
+/// docs (no global coefficients: the error bound is relative to the *local* size of the
+/// terms, which on the arcs `|A| ≤ L` is far below the coefficients' scale).
+fn local(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta: f64) -> Eval {
+    let (s, c) = theta.sin_cos();
+    let cj = [c, -s, -c];
+    let sj = [s, c, -s];
+    let (l, l2, l3) = (k.l, k.l2, k.l3);
+    let a_ = J::lin(0.0, p[1], -p[0], &cj, &sj);
+    let b_ = J::lin(0.0, y[0], y[1], &cj, &sj);
+    let c_ = J::lin(0.0, y[1], -y[0], &cj, &sj);
+    let a = J::lin(-k.l1, p[0], p[1], &cj, &sj);
+    let (b, yz) = (p[2], y[2]);
+    let aa = a_.mul(&a_);
+    let cc = c_.mul(&c_);
+    let g = a_.add(&c_.scale(l3));
+    let q = cc.scale(l * l).sub(&aa.scale(2.0));
+    let k0 = b * b + l3 * l3 - l2 * l2 + l * l;
+    let inner = a.mul(&a).sub(&aa).add(&J::cst(k0));
+    let r2 = a_
+        .mul(&c_)
+        .mul(&inner)
+        .sub(&aa.mul(&a.mul(&b_).add(&J::cst(b * yz))).scale(2.0))
+        .add(&cc.scale(l3 * l * l));
+    let dt = aa.mul(&g).mul(&b_.scale(b).sub(&a.scale(yz))).scale(4.0);
+    let qg = q.mul(&g);
+    let xc = qg.scale(2.0 * b).sub(&a_.mul(&r2).scale(2.0 * yz));
+    let xs = a_.mul(&b_).mul(&r2).scale(2.0).sub(&a.mul(&qg).scale(2.0));
+    let f = xc.mul(&xc).add(&xs.mul(&xs)).sub(&dt.mul(&dt));
+    let (ef, eg) = (f.e, cc.e);
+    let (f, g) = (f.v, cc.v);
+    let h0 = f[0] / g[0];
+    let h1 = (f[1] - h0 * g[1]) / g[0];
+    let h2 = (f[2] - 2.0 * h1 * g[1] - h0 * g[2]) / g[0];
+    let e0 = (ef[0] + h0.abs() * eg[0]) / g[0] + 4.0 * U * h0.abs();
+    let e1 = (ef[1] + e0 * g[1].abs() + h0.abs() * eg[1] + h1.abs() * eg[0]) / g[0]
+        + 6.0 * U * h1.abs();
+    let e2 = (ef[2]
+        + 2.0 * e1 * g[1].abs()
+        + 2.0 * h1.abs() * eg[1]
+        + e0 * g[2].abs()
+        + h0.abs() * eg[2]
+        + h2.abs() * eg[0])
+        / g[0]
+        + 8.0 * U * h2.abs();
+    let d = [h0, h1, h2];
+    let e = [e0, e1, e2];
+    if d.iter().chain(e.iter()).all(|x| x.is_finite()) {
+        Eval { d, e }
+    } else {
+        // C = 0 exactly: nothing is known here.
+        Eval {
+            d: [0.0; 3],
+            e: [f64::INFINITY; 3],
+        }
+    }
+}
+
+/// The scalar quantities of the elimination at θ1 (see the module docs).
+#[derive(Clone, Copy, Debug)]
+struct AtTheta {
+    a_: f64,
+    c_: f64,
+    dt: f64,
+    xc: f64,
+    xs: f64,
+    /// Magnitude bound of `Dt` (for [`MIN_DT`]).
+    dt_mag: f64,
+}
+
+fn at_theta(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta: f64) -> AtTheta {
+    let (s1, c1) = theta.sin_cos();
+    let a_ = -s1 * p[0] + c1 * p[1];
+    let b_ = c1 * y[0] + s1 * y[1];
+    let c_ = -s1 * y[0] + c1 * y[1];
+    let a = c1 * p[0] + s1 * p[1] - k.l1;
+    let b = p[2];
+    let yz = y[2];
+    let (l, l2, l3) = (k.l, k.l2, k.l3);
+    let g = a_ + l3 * c_;
+    let q = l * l * c_ * c_ - 2.0 * a_ * a_;
+    let r2 = a_ * c_ * (a * a + b * b - a_ * a_ + l3 * l3 - l2 * l2 + l * l)
+        - 2.0 * a_ * a_ * (a * b_ + b * yz)
+        + l3 * l * l * c_ * c_;
+    let dt = 4.0 * a_ * a_ * g * (b * b_ - yz * a);
+    let dt_mag = 4.0 * a_ * a_ * (a_.abs() + l3 * c_.abs()) * (b * b_).abs().max((yz * a).abs());
+    AtTheta {
+        a_,
+        c_,
+        dt,
+        xc: 2.0 * b * q * g - 2.0 * a_ * yz * r2,
+        xs: 2.0 * a_ * b_ * r2 - 2.0 * a * q * g,
+        dt_mag,
+    }
+}
+
+/// Builds `H = (Xc² + Xs² − Dt²)/C` with error bounds; `None` if `C` is (nearly) identically
+/// zero (`ŷ` vertical).
+fn build(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) -> Option<HPoly> {
+    let (l, l2, l3) = (k.l, k.l2, k.l3);
+    let a_ = Tm::exact(Tp::lin(0.0, p[1], -p[0]));
+    let b_ = Tm::exact(Tp::lin(0.0, y[0], y[1]));
+    let c_ = Tm::exact(Tp::lin(0.0, y[1], -y[0]));
+    let a = Tm::exact(Tp::lin(-k.l1, p[0], p[1]));
+    let b = p[2];
+    let yz = y[2];
+    let one = Tm::exact(Tp::cst(1.0));
+    let aa = a_.mul(&a_);
+    let cc = c_.mul(&c_);
+    let ac = a_.mul(&c_);
+    let g = a_.add(&c_.scale(l3));
+    let q = cc.scale(l * l).sub(&aa.scale(2.0));
+    // a² + b² − A² + L3² − L2² + L²
+    let k0 = b * b + l3 * l3 - l2 * l2 + l * l;
+    let inner = a.mul(&a).sub(&aa).add(&one.scale(k0));
+    let r2 = ac
+        .mul(&inner)
+        .sub(&aa.mul(&a.mul(&b_).add(&one.scale(b * yz))).scale(2.0))
+        .add(&cc.scale(l3 * l * l));
+    let bb_ya = b_.scale(b).sub(&a.scale(yz));
+    let dt = aa.mul(&g).mul(&bb_ya).scale(4.0);
+    let qg = q.mul(&g);
+    let xc = qg.scale(2.0 * b).sub(&a_.mul(&r2).scale(2.0 * yz));
+    let xs = a_.mul(&b_).mul(&r2).scale(2.0).sub(&a.mul(&qg).scale(2.0));
+    let f = xc.mul(&xc).add(&xs.mul(&xs)).sub(&dt.mul(&dt));
+    let n = f.t.n;
+    debug_assert_eq!(n, 12);
+    // Division by C² in the exponential form (see `divide_by_c`), then the coefficients
+    // above H_DEGREE (zero in exact arithmetic: the leading terms of Xc² + Xs² − Dt² cancel)
+    // are dropped and their size added to the error bound.
+    let (gr, gi) = (0.5 * y[1], 0.5 * y[0]); // γ = (C_c − i C_s)/2 = (y_y + i y_x)/2
+    let g_abs = gr.hypot(gi);
+    if g_abs < 1e-9 {
+        return None;
+    }
+    let mut re = [0.0; NT + 2];
+    let mut im = [0.0; NT + 2];
+    let mut mg = [0.0; NT + 2];
+    re[0] = f.t.c[0];
+    mg[0] = f.m.m[0];
+    for kk in 1..=n {
+        re[kk] = 0.5 * f.t.c[kk];
+        im[kk] = -0.5 * f.t.s[kk];
+        mg[kk] = f.m.m[kk];
+    }
+    divide_by_c(&mut re, &mut im, &mut mg, n, gr, gi);
+    divide_by_c(&mut re, &mut im, &mut mg, n - 1, gr, gi);
+    let mut h = HPoly {
+        c: [0.0; H_DEGREE + 1],
+        s: [0.0; H_DEGREE + 1],
+        err: [0.0; H_DEGREE + 1],
+        norms: [0.0; 4],
+    };
+    for kk in 0..=n - 2 {
+        let (c, s_, e) = if kk == 0 {
+            (re[0], 0.0, COEFF_GAMMA * mg[0])
+        } else {
+            (2.0 * re[kk], -2.0 * im[kk], COEFF_GAMMA * 2.0 * mg[kk])
+        };
+        if kk <= H_DEGREE {
+            h.c[kk] = c;
+            h.s[kk] = s_;
+            h.err[kk] += e;
+        } else {
+            // Dropped: its value and derivatives up to the third are covered by an error of
+            // (k/H_DEGREE)³ times its size on the top coefficient.
+            let w = (kk as f64 / H_DEGREE as f64).powi(3);
+            h.err[H_DEGREE] += w * (c.abs() + s_.abs() + e);
+        }
+    }
+    for kk in 0..=H_DEGREE {
+        let m = h.c[kk].abs() + h.s[kk].abs() + h.err[kk];
+        let kf = kk as f64;
+        h.norms[0] += m;
+        h.norms[1] += kf * m;
+        h.norms[2] += kf * kf * m;
+        h.norms[3] += kf * kf * kf * m;
+    }
+    Some(h)
+}
+
+/// Divides `Σ_{k=-n}^{n} f_k z^k` (given for `k ≥ 0` as `re + i im`, `f_{−k} = conj f_k`) by
+/// `C = γ z + conj(γ) z⁻¹` in place, assuming it divides exactly: `f_k = γ q_{k−1} +
+/// conj(γ) q_{k+1}`, solved top-down from `q_n = q_{n+1} = 0` (|conj γ / γ| = 1, so errors
+/// are not amplified from one step to the next). `mg` (magnitude bounds) follows the same
+/// recursion on absolute values.
+fn divide_by_c(
+    re: &mut [f64; NT + 2],
+    im: &mut [f64; NT + 2],
+    mg: &mut [f64; NT + 2],
+    n: usize,
+    gr: f64,
+    gi: f64,
+) {
+    let g2 = gr * gr + gi * gi;
+    let g_abs = g2.sqrt();
+    let (mut q1r, mut q1i, mut q1m) = (0.0, 0.0, 0.0); // q_{k+1}
+    let (mut q0r, mut q0i, mut q0m) = (0.0, 0.0, 0.0); // q_k
+    for kk in (1..=n).rev() {
+        let (fr, fi, fm) = (re[kk], im[kk], mg[kk]);
+        let tr = fr - (gr * q1r + gi * q1i);
+        let ti = fi - (gr * q1i - gi * q1r);
+        let qr = (tr * gr + ti * gi) / g2;
+        let qi = (ti * gr - tr * gi) / g2;
+        let qm = (fm + q1m * g_abs) / g_abs;
+        // Shift: q_{k+1} ← q_k, q_k ← q_{k−1}; write q_k into slot k (its f_k is consumed).
+        re[kk] = q0r;
+        im[kk] = q0i;
+        mg[kk] = q0m;
+        (q1r, q1i, q1m) = (q0r, q0i, q0m);
+        (q0r, q0i, q0m) = (qr, qi, qm);
+    }
+    // q_0 is real in exact arithmetic.
+    re[0] = q0r;
+    im[0] = 0.0;
+    mg[0] = q0m;
+    re[n] = 0.0;
+    im[n] = 0.0;
+    mg[n] = 0.0;
+}
+
+/// Why [`roots`] gave up (the caller then runs the interval subdivision).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GiveUp {
+    /// `ŷ` (nearly) vertical or `H` (nearly) identically zero: the elimination degenerates.
+    Degenerate,
+    /// Two roots of `H` closer than [`MIN_ARC`] (a near-double root), or a root within the
+    /// rounding bound of an arc end.
+    NearDoubleRoot,
+    /// A root with `C ≈ 0` (the `τ = c5 c6 = 0` family) or `Dt ≈ 0`.
+    IllConditionedRoot,
+    /// More than [`MAX_ROOTS`] roots (impossible in exact arithmetic).
+    TooManyRoots,
+}
+
+impl std::fmt::Display for GiveUp {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            GiveUp::Degenerate => "the θ1 polynomial degenerates (ŷ vertical or P on axis 1)",
+            GiveUp::NearDoubleRoot => "two roots of the θ1 polynomial could not be separated",
+            GiveUp::IllConditionedRoot => {
+                "a root of the θ1 polynomial is at the wrist singularity c5 c6 = 0 (C ≈ 0) or has Dt ≈ 0"
+            }
+            GiveUp::TooManyRoots => "more roots than the θ1 polynomial's degree allows",
+        })
+    }
+}
+
+/// What the Taylor tests prove about an arc.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Kind {
+    /// `|H| >` its error bound on the whole closed arc: no root.
+    Excluded,
+    /// `H'` keeps this sign (beyond its error bound) on the whole arc: strictly monotone.
+    Monotone(bool),
+}
+
+/// Classifies the arc `[lo, hi]` from the evaluations at its ends (each end's Taylor
+/// expansion with the global bound on the third derivative covers half the arc); `None`:
+/// undecided.
+fn classify(h: &HPoly, lo: &Eval, hi: &Eval, half: f64) -> Option<Kind> {
+    let r = half;
+    let m3 = h.norms[3];
+    let excl = |e: &Eval| {
+        e.d[0].abs()
+            - e.e[0]
+            - (e.d[1].abs() + e.e[1]) * r
+            - (e.d[2].abs() + e.e[2]) * r * r / 2.0
+            - m3 * r * r * r / 6.0
+            > 0.0
+    };
+    if excl(lo) && excl(hi) && (lo.d[0] > 0.0) == (hi.d[0] > 0.0) {
+        return Some(Kind::Excluded);
+    }
+    let mono =
+        |e: &Eval| e.d[1].abs() - e.e[1] - (e.d[2].abs() + e.e[2]) * r - m3 * r * r / 2.0 > 0.0;
+    if mono(lo) && mono(hi) && (lo.d[1] > 0.0) == (hi.d[1] > 0.0) {
+        return Some(Kind::Monotone(lo.d[1] > 0.0));
+    }
+    None
+}
+
+/// One classified arc of the sweep: its ends, kind, and `H` with its error bound at the ends.
+#[derive(Clone, Copy, Debug)]
+struct Arc {
+    lo: f64,
+    kind: Kind,
+    v_lo: (f64, f64),
+}
+
+/// Most classified arcs per pose before [`roots`] gives up.
+const MAX_ARCS: usize = 512;
+
+/// The root of `H` in `[lo, hi]` where `H` is strictly monotone with a sign change:
+/// safeguarded Newton to the last bits.
+fn refine(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, mut lo: f64, mut hi: f64, flo: f64) -> f64 {
+    let pos_lo = flo > 0.0;
+    let mut x = 0.5 * (lo + hi);
+    for _ in 0..60 {
+        let e = local(p, y, k, x);
+        let v = e.d[0];
+        if v == 0.0 {
+            return x;
+        }
+        if (v > 0.0) == pos_lo {
+            lo = x;
+        } else {
+            hi = x;
+        }
+        let mut nx = x - v / e.d[1];
+        if !(nx > lo && nx < hi) {
+            nx = 0.5 * (lo + hi);
+        }
+        if (nx - x).abs() <= 1e-16 * (1.0 + x.abs()) || hi - lo <= 4e-16 {
+            return nx;
+        }
+        x = nx;
+    }
+    x
+}
+
+/// One certified root of the reduced articulated system: reference arm variables
+/// `[θ1, θ2, θ3]` (Table A.6, radians) and the offset class `σ = ±1`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ArmRoot {
+    /// `[θ1, θ2, θ3]` in the reference variables.
+    pub x: [f64; 3],
+    /// Offset class `σ = sign(c5 c6)`.
+    pub sigma: f64,
+}
+
+/// Every root of the reduced articulated system for `{H}` origin `p` and y axis `y` (frame
+/// 0, metres, `y` unit), written to `out`; returns how many. Certified when `Ok` (see the
+/// module docs); [`GiveUp`] says why not.
+pub fn roots(
+    p: &[f64; 3],
+    y: &[f64; 3],
+    k: &ArticulatedLengths,
+    out: &mut [ArmRoot; MAX_ROOTS],
+) -> Result<usize, GiveUp> {
+    let h = build(p, y, k).ok_or(GiveUp::Degenerate)?;
+    let scale = h.norms[0];
+    if !(scale.is_finite()) || scale <= 1e3 * h.err.iter().sum::<f64>() {
+        return Err(GiveUp::Degenerate);
+    }
+    // Every solution has |A| = |e⊥·(P − W)| ≤ |P − W| = L: θ1 lies on the two arcs of
+    // half-width asin(L/ρ) around the azimuth of P and its opposite (ρ = |P_h|), or anywhere
+    // when P is within L of axis 1. Widened a little so that a root at |A| = L (u = ±e⊥) is
+    // inside; the rest of the circle holds no solution.
+    let rho = p[0].hypot(p[1]);
+    let mut segments = [(0.0, 0.0, 0usize); 2];
+    let n_segments = if rho > k.l * (1.0 + 1e-6) {
+        let alpha = p[1].atan2(p[0]);
+        let beta = (k.l / rho).asin() * (1.0 + 1e-6) + 1e-9;
+        segments[0] = (alpha - beta, alpha + beta, ARC_GRID);
+        segments[1] = (alpha + PI - beta, alpha + PI + beta, ARC_GRID);
+        2
+    } else {
+        segments[0] = (-PI + GRID_PHASE, PI + GRID_PHASE, GRID);
+        1
+    };
+    let zero = Eval {
+        d: [0.0; 3],
+        e: [0.0; 3],
+    };
+    let blank = Arc {
+        lo: 0.0,
+        kind: Kind::Excluded,
+        v_lo: (0.0, 0.0),
+    };
+    let certain = |v: (f64, f64)| v.0.abs() > v.1;
+    let mut found = [0.0f64; MAX_ROOTS];
+    let mut nroots = 0usize;
+    let mut arcs = [blank; MAX_ARCS];
+    let mut stack = [(0.0, 0.0, zero, zero); 64];
+    for &(seg_lo, seg_hi, n_grid) in &segments[..n_segments] {
+        // 1. Classify: every grid arc, bisected until excluded or monotone; depth first,
+        // left half first, so `arcs` comes out in order.
+        let mut n_arcs = 0usize;
+        let step = (seg_hi - seg_lo) / n_grid as f64;
+        let mut e_lo = local(p, y, k, seg_lo);
+        let e_end = e_lo;
+        for j in 0..n_grid {
+            let lo = seg_lo + step * j as f64;
+            let hi = if j + 1 == n_grid {
+                seg_hi
+            } else {
+                lo + step
+            };
+            let e_hi = if j + 1 == n_grid && n_segments == 1 {
+                e_end
+            } else {
+                local(p, y, k, hi)
+            };
+            stack[0] = (lo, hi, e_lo, e_hi);
+            e_lo = e_hi;
+            let mut top = 1usize;
+            while top > 0 {
+                top -= 1;
+                let (lo, hi, el, eh) = stack[top];
+                match classify(&h, &el, &eh, 0.5 * (hi - lo)) {
+                    Some(kind) => {
+                        if n_arcs == MAX_ARCS {
+                            return Err(GiveUp::NearDoubleRoot);
+                        }
+                        arcs[n_arcs] = Arc {
+                            lo,
+                            kind,
+                            v_lo: (el.d[0], el.e[0]),
+                        };
+                        n_arcs += 1;
+                    }
+                    None => {
+                        if hi - lo < MIN_ARC || top + 2 > stack.len() {
+                            return Err(GiveUp::NearDoubleRoot);
+                        }
+                        let mid = 0.5 * (lo + hi);
+                        let em = local(p, y, k, mid);
+                        stack[top] = (mid, hi, em, eh);
+                        stack[top + 1] = (lo, mid, el, em);
+                        top += 2;
+                    }
+                }
+            }
+        }
+        // 2. Sweep: a maximal run of consecutive monotone arcs with one sign of H' holds at
+        // most one root, exactly one if the (certain) signs of H at its ends differ. A run
+        // ends at an excluded arc (whose end values are certain by the exclusion test), where
+        // H' changes sign, or at the segment's end; the sign of H must be certain at those
+        // points (else: a near-double root or a root at the segment's end, give up).
+        let mut run: Option<(f64, f64, bool)> = None;
+        let mut close = |run: (f64, f64, bool), end: f64, v_end: f64, n: &mut usize| {
+            if (run.1 > 0.0) != (v_end > 0.0) {
+                if *n >= MAX_ROOTS {
+                    return Err(GiveUp::TooManyRoots);
+                }
+                found[*n] = refine(p, y, k, run.0, end, run.1);
+                *n += 1;
+            }
+            Ok(())
+        };
+        for arc in &arcs[..n_arcs] {
+            match (arc.kind, run) {
+                (Kind::Excluded, Some(r)) => {
+                    close(r, arc.lo, arc.v_lo.0, &mut nroots)?;
+                    run = None;
+                }
+                (Kind::Excluded, None) => {}
+                (Kind::Monotone(up), Some(r)) if r.2 == up => {}
+                (Kind::Monotone(up), open) => {
+                    if !certain(arc.v_lo) {
+                        return Err(GiveUp::NearDoubleRoot);
+                    }
+                    if let Some(r) = open {
+                        close(r, arc.lo, arc.v_lo.0, &mut nroots)?;
+                    }
+                    run = Some((arc.lo, arc.v_lo.0, up));
+                }
+            }
+        }
+        if let Some(r) = run {
+            let v_end = (e_lo.d[0], e_lo.e[0]);
+            if !certain(v_end) {
+                return Err(GiveUp::NearDoubleRoot);
+            }
+            close(r, seg_hi, v_end.0, &mut nroots)?;
+        }
+    }
+    let found = &mut found[..nroots];
+    for x in found.iter_mut() {
+        *x = crate::ik::types::wrap_angle(*x);
+    }
+    let yh = y[0].hypot(y[1]);
+    for (i, &t1) in found.iter().enumerate() {
+        let q = at_theta(p, y, k, t1);
+        if q.c_.abs() < MIN_C * yh || q.dt.abs() <= MIN_DT * q.dt_mag || q.a_ == 0.0 {
+            return Err(GiveUp::IllConditionedRoot);
+        }
+        let (cp, sp) = (q.xc / q.dt, q.xs / q.dt);
+        let psi = sp.atan2(cp);
+        let (sp, cp) = psi.sin_cos();
+        let kk = q.a_ / q.c_;
+        let (s1, c1) = t1.sin_cos();
+        let z = [c1 * cp, s1 * cp, sp];
+        let w = [
+            p[0] - kk * (z[0] + y[0]),
+            p[1] - kk * (z[1] + y[1]),
+            p[2] - kk * (z[2] + y[2]),
+        ];
+        let reach = c1 * w[0] + s1 * w[1] - k.l1;
+        let t2 = (w[2] - k.l3 * sp).atan2(reach - k.l3 * cp);
+        out[i] = ArmRoot {
+            x: [t1, t2, psi - t2],
+            sigma: kk.signum(),
+        };
+    }
+    Ok(nroots)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The polynomial `H` times `C` equals `Xc² + Xs² − Dt²` from the scalar formulas.
+    #[test]
+    fn h_times_c_is_the_scalar_f() {
+        let p = [0.7, -0.4, 0.9];
+        let yv = [0.3f64, 0.5, -0.8];
+        let nrm = (yv[0] * yv[0] + yv[1] * yv[1] + yv[2] * yv[2]).sqrt();
+        let y = [yv[0] / nrm, yv[1] / nrm, yv[2] / nrm];
+        let k = ArticulatedLengths {
+            l1: 0.2,
+            l2: 1.0,
+            l3: 0.8,
+            l: 0.041,
+        };
+        let h = build(&p, &y, &k).unwrap();
+        for i in 0..50 {
+            let th = -3.0 + 0.123 * i as f64;
+            let q = at_theta(&p, &y, &k, th);
+            let f = q.xc * q.xc + q.xs * q.xs - q.dt * q.dt;
+            let hv = h.eval(th).d[0] * q.c_ * q.c_;
+            assert!(
+                (f - hv).abs() <= 1e-12 * h.norms[0],
+                "θ = {th}: F = {f}, C·H = {hv}"
+            );
+        }
+    }
+}

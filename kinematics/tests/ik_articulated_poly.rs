@@ -1,0 +1,182 @@
+//! The articulated θ1-polynomial complete solver (`ik::articulated_poly`, used by
+//! `CompleteSolver::solve`) against today's interval-subdivision solver
+//! (`CompleteSolver::solve_subdivision`, the oracle): the same solution set on every pose,
+//! the generating configuration always among them, FK closing independently.
+//!
+//! Pose families on the paper's articulated robot: uniform joints; θ5 or θ6 at exactly ±90°
+//! (the `c5 c6 = 0` family, where the polynomial path must give up to the subdivision);
+//! forearm origin within 5 cm of axis 1; θ3 near 0 (near-double roots); exact "round"
+//! angles. The default test keeps to a few seconds in debug; the `#[ignore]`d one runs
+//! 2,000 poses per family (`cargo test --release -p kinematics --test ik_articulated_poly --
+//! --ignored --nocapture`).
+
+mod common;
+
+use std::f64::consts::{FRAC_PI_2, PI};
+
+use common::robot;
+use kinematics::Kinematics;
+use kinematics::ik::Solution;
+use kinematics::ik::articulated_poly;
+use kinematics::ik::complete::{CompleteSolver, Reduction};
+use kinematics::ik::numeric::{self, SplitMix64};
+
+#[derive(Clone, Copy, Debug)]
+enum Family {
+    Uniform,
+    WristNinety,
+    NearAxis,
+    ElbowStraight,
+    RoundAngles,
+}
+
+fn sample(rng: &mut SplitMix64, family: Family) -> Vec<f64> {
+    let mut q: Vec<f64> = (0..6).map(|_| rng.uniform(-PI, PI)).collect();
+    match family {
+        Family::Uniform => {}
+        Family::WristNinety => {
+            let j = if rng.next_f64() < 0.5 { 4 } else { 5 };
+            q[j] = if rng.next_f64() < 0.5 {
+                FRAC_PI_2
+            } else {
+                -FRAC_PI_2
+            };
+        }
+        Family::NearAxis => loop {
+            // L1 + L2 c2 + L3 c23 = ρ, |ρ| ≤ 0.05 (Table A.6 lengths 0.2, 1.0, 0.8).
+            let t2 = rng.uniform(-PI, PI);
+            let rho = rng.uniform(-0.05, 0.05);
+            let c23 = (rho - 0.2 - t2.cos()) / 0.8;
+            if c23.abs() <= 1.0 {
+                let t23 = c23.acos() * if rng.next_f64() < 0.5 { 1.0 } else { -1.0 };
+                q[1] = t2;
+                q[2] = t23 - t2;
+                break;
+            }
+        },
+        Family::ElbowStraight => q[2] = rng.uniform(-1e-3, 1e-3),
+        Family::RoundAngles => {
+            for v in q.iter_mut() {
+                if rng.next_f64() < 0.4 {
+                    *v = [0.0, FRAC_PI_2, -FRAC_PI_2, PI - 1e-12][(rng.next_f64() * 4.0) as usize];
+                }
+            }
+        }
+    }
+    q
+}
+
+fn contains(robot: &dyn Kinematics, set: &[Solution], q: &[f64], tol: f64) -> bool {
+    set.iter()
+        .any(|s| numeric::joint_distance(robot, &s.joints, q) < tol)
+}
+
+#[derive(Default, Debug)]
+struct Tally {
+    poses: usize,
+    polynomial: usize,
+    gave_up: usize,
+    solutions: usize,
+    oracle_uncertified: usize,
+}
+
+fn run(family: Family, n: usize, seed: u64) -> Tally {
+    let r = robot("articulated-duj");
+    let solver = CompleteSolver::new(&r).unwrap();
+    let mut rng = SplitMix64::new(seed);
+    let mut t = Tally::default();
+    for i in 0..n {
+        let q = sample(&mut rng, family);
+        let pose = r.fk(&q).unwrap();
+        let new = solver.solve(&pose).unwrap();
+        let old = solver.solve_subdivision(&pose).unwrap();
+        t.poses += 1;
+        match new.reduction {
+            Reduction::ThetaPolynomial { degree } => {
+                assert_eq!(degree, articulated_poly::H_DEGREE);
+                assert!(new.certified && new.polynomial_gave_up.is_none());
+                t.polynomial += 1;
+            }
+            Reduction::Subdivision => {
+                assert!(new.polynomial_gave_up.is_some());
+                if t.gave_up < 3 {
+                    eprintln!("{family:?} #{i}: gave up: {:?}", new.polynomial_gave_up);
+                }
+                t.gave_up += 1;
+            }
+            other => panic!("unexpected reduction {other}"),
+        }
+        if !old.certified {
+            // A degenerate pose the oracle cannot certify (e.g. P exactly L from axis 1):
+            // the new answer must hold everything the oracle found.
+            t.oracle_uncertified += 1;
+            for s in &old.solutions {
+                assert!(contains(&r, &new.solutions, &s.joints, 1e-7));
+            }
+            continue;
+        }
+        t.solutions += new.solutions.len();
+        // Independent FK check of every new solution.
+        for s in &new.solutions {
+            let e = (r.fk(&s.joints).unwrap() - pose).abs().max();
+            assert!(e < 1e-9, "{family:?} #{i}: FK error {e}");
+        }
+        assert_eq!(
+            new.solutions.len(),
+            old.solutions.len(),
+            "{family:?} #{i} q = {q:?}: polynomial ({}) {} solutions, subdivision {} ({:?})",
+            new.reduction,
+            new.solutions.len(),
+            old.solutions.len(),
+            new.polynomial_gave_up
+        );
+        for s in &old.solutions {
+            assert!(
+                contains(&r, &new.solutions, &s.joints, 1e-7),
+                "{family:?} #{i} q = {q:?}: subdivision solution {:?} missing",
+                s.joints
+            );
+        }
+        if new.singular_continua.is_empty() {
+            assert!(
+                contains(&r, &new.solutions, &q, 1e-6),
+                "{family:?} #{i}: generating configuration {q:?} missing"
+            );
+        }
+        assert_eq!(new.singular_continua.len(), old.singular_continua.len());
+    }
+    t
+}
+
+#[test]
+fn polynomial_matches_subdivision_on_every_family() {
+    for (family, n, seed) in [
+        (Family::Uniform, 60, 1),
+        (Family::WristNinety, 20, 2),
+        (Family::NearAxis, 20, 3),
+        (Family::ElbowStraight, 20, 4),
+        (Family::RoundAngles, 20, 5),
+    ] {
+        let t = run(family, n, seed);
+        eprintln!("{family:?}: {t:?}");
+        if matches!(family, Family::Uniform) {
+            // Uniform poses essentially never need the fallback.
+            assert!(t.polynomial * 10 >= 9 * t.poses, "{t:?}");
+        }
+    }
+}
+
+#[test]
+#[ignore = "2,000 poses per family: run in release"]
+fn polynomial_matches_subdivision_many_poses() {
+    for (family, seed) in [
+        (Family::Uniform, 11),
+        (Family::WristNinety, 12),
+        (Family::NearAxis, 13),
+        (Family::ElbowStraight, 14),
+        (Family::RoundAngles, 15),
+    ] {
+        let t = run(family, 2000, seed);
+        eprintln!("{family:?}: {t:?}");
+    }
+}

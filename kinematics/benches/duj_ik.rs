@@ -21,7 +21,7 @@ use std::time::Instant;
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use kinematics::Kinematics;
-use kinematics::ik::complete::CompleteSolver;
+use kinematics::ik::complete::{CompleteSolver, Reduction};
 use kinematics::ik::iterative::{self, IterativeOptions};
 use kinematics::ik::prepared::{PreparedIteration, PreparedSolver};
 use kinematics::ik::solver;
@@ -189,9 +189,29 @@ fn report(label: &str, robot: &dyn Kinematics, targets: &[Matrix4<f64>]) {
     // Coverage: the complete solver's solutions found by each iteration.
     let (mut total, mut by_prepared, mut by_bisector, mut by_free, mut certified) = (0, 0, 0, 0, 0);
     let mut boxes = Vec::new();
+    let (mut by_polynomial, mut disagree) = (0, 0);
+    let mut gave_up: Vec<String> = Vec::new();
     for t in targets {
         let c = complete.solve(t).unwrap();
-        boxes.push(c.boxes as f64 * 1e-6);
+        let old = complete.solve_subdivision(t).unwrap();
+        boxes.push(old.boxes as f64 * 1e-6);
+        if matches!(c.reduction, Reduction::ThetaPolynomial { .. }) {
+            by_polynomial += 1;
+        } else if let Some(why) = &c.polynomial_gave_up {
+            gave_up.push(why.clone());
+        }
+        let same = c.solutions.len() == old.solutions.len()
+            && old.solutions.iter().all(|o| {
+                let found: Vec<[f64; 6]> = c
+                    .solutions
+                    .iter()
+                    .map(|s| core::array::from_fn(|k| s.joints[k]))
+                    .collect();
+                matched(std::slice::from_ref(&o.joints), &found) == 1
+            });
+        if !same {
+            disagree += 1;
+        }
         let reference: Vec<Vec<f64>> = c.solutions.iter().map(|s| s.joints.clone()).collect();
         total += reference.len();
         let set = iteration.iterate(t, &opts).unwrap();
@@ -225,16 +245,21 @@ fn report(label: &str, robot: &dyn Kinematics, targets: &[Matrix4<f64>]) {
     eprintln!(
         "duj_ik/{label}: the zero seed's own branch is certified (on_seed_branch answers) on {seed_branch}/{POSES} poses"
     );
+    eprintln!(
+        "duj_ik/{label}: θ1 polynomial certified on {by_polynomial}/{POSES} poses (gave up on {}: {:?}); solution sets differing from the subdivision: {disagree}",
+        gave_up.len(),
+        gave_up
+    );
     let pct = |n: usize| 100.0 * n as f64 / total as f64;
     eprintln!(
-        "duj_ik/{label}: {total} solutions ({:.2}/pose) by the complete solver; found by prepared iterate {:.1}%, free iterate {:.1}%, minimal bisector {:.1}%; certificate holds on {certified}/{POSES}; complete-solver boxes {}",
+        "duj_ik/{label}: {total} solutions ({:.2}/pose) by the complete solver; found by prepared iterate {:.1}%, free iterate {:.1}%, minimal bisector {:.1}%; certificate holds on {certified}/{POSES}; subdivision boxes {}",
         total as f64 / POSES as f64,
         pct(by_prepared),
         pct(by_free),
         pct(by_bisector),
         percentiles(boxes).replace(" µs", "")
     );
-    let rows: [(&str, Vec<f64>); 9] = [
+    let rows: [(&str, Vec<f64>); 10] = [
         (
             "solve_all (driver)",
             per_pose(targets, |t| {
@@ -251,6 +276,12 @@ fn report(label: &str, robot: &dyn Kinematics, targets: &[Matrix4<f64>]) {
             "complete alone (prepared)",
             per_pose(targets, |t| {
                 black_box(complete.solve(t).ok());
+            }),
+        ),
+        (
+            "complete, subdivision only (old)",
+            per_pose(targets, |t| {
+                black_box(complete.solve_subdivision(t).ok());
             }),
         ),
         (
@@ -292,7 +323,7 @@ fn report(label: &str, robot: &dyn Kinematics, targets: &[Matrix4<f64>]) {
         ),
     ];
     for (name, times) in rows {
-        eprintln!("duj_ik/{label}: {name:31} {}", percentiles(times));
+        eprintln!("duj_ik/{label}: {name:34} {}", percentiles(times));
     }
 }
 
@@ -336,6 +367,13 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 for t in &targets {
                     black_box(complete.solve(t).ok());
+                }
+            })
+        });
+        group.bench_function("complete_subdivision_old", |b| {
+            b.iter(|| {
+                for t in &targets {
+                    black_box(complete.solve_subdivision(t).ok());
                 }
             })
         });

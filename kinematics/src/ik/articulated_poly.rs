@@ -38,42 +38,56 @@
 //! Xs = 2A B r2 − 2a Q (A + L3 C)                      (degree 6),
 //! ```
 //!
-//! and `cψ² + sψ² = 1` is `F = Xc² + Xs² − Dt² = 0`, degree 12 in θ1. `F` vanishes
-//! identically where `C = 0` (there `(cψ, sψ) = (−B, −y_z)` solves both equations and
-//! `B² + y_z² = 1 − C² = 1`), so `C` divides `F` exactly and
+//! and `cψ² + sψ² = 1` is `F = Xc² + Xs² − Dt² = 0`, nominal degree 12 in θ1.
+//! `F = Dt² (|z|² − 1)` with `z = (Xc, Xs)/Dt`, and at `C = 0` (two points on the circle)
+//! `z = (−B, −y_z)`; by (I) the component of `z` along `(B, y_z)` (of norm `sqrt(1 − C²)`) is
+//! `−1 + O(C²)`, and the perpendicular one is `O(C)`, so `|z|² − 1 = O(C²)`: `C²` divides `F`
+//! exactly, and
 //!
 //! ```text
-//! H(θ1) = F(θ1) / C(θ1)        (a trigonometric polynomial of degree 11: at most 22 real roots)
+//! H(θ1) = F(θ1) / C(θ1)²
 //! ```
 //!
-//! is the univariate equation. Each real root with `C ≠ 0` and `Dt ≠ 0` is exactly one root
-//! `(θ1, ψ, σ)` of the reduced system: (I) and (II) hold, `A ≠ 0` (else (I) forces `C = 0`),
-//! so `k = A/C ≠ 0` and `g1 = g2 = 0`. Conversely every root of the reduced system with
-//! `C ≠ 0` is a root of `H`. The arm follows in closed form:
-//! `θ2 = atan2(W_z − L3 sψ, e·W − L1 − L3 cψ)`, `θ3 = ψ − θ2`.
+//! is the univariate equation (its coefficients above degree [`H_DEGREE`] = 6 come out at
+//! rounding level — the leading terms of `F` cancel — so at most 12 real roots, i.e. at most
+//! 24 solutions with the wrist twins, the maximum the ERRATA observed). Each real root with
+//! `C ≠ 0` and `Dt ≠ 0` is exactly one root `(θ1, ψ, σ)` of the reduced system: (I) and (II)
+//! hold, `A ≠ 0` (else (I) forces `C = 0`), so `k = A/C ≠ 0` and `g1 = g2 = 0`. Conversely
+//! every root of the reduced system with `C ≠ 0` is a root of `H`. The arm follows in closed
+//! form: `θ2 = atan2(W_z − L3 sψ, e·W − L1 − L3 cψ)`, `θ3 = ψ − θ2`.
 //!
 //! # The certificate
-//! The coefficients of `H` are computed in plain `f64` from those of `A, B, C, a` (product to
-//! sum formulas on fixed arrays, then the exact division by `C` in the complex-exponential
-//! form, top-down). The same pipeline run on absolute values gives, per coefficient, a bound
-//! `M_k` on the sum of the magnitudes of every term that entered it, and the rounding error of
-//! the coefficient is taken as at most `COEFF_GAMMA · M_k` (`COEFF_GAMMA` = 1e-12, about 4,500
-//! unit roundoffs, against a pipeline of well under 200 sequential operations per
-//! coefficient: the standard model of floating-point error with a wide margin, not interval
-//! arithmetic). Every value and derivative of `H` is used with that error bound plus a bound
-//! on its own evaluation error.
+//! *Where to look.* Every solution has `|A| = |e⊥·(P − W)| ≤ |P − W| = L`, so θ1 lies on the
+//! two arcs of half-width `asin(L/ρ)` around the azimuth of `P` and its opposite
+//! (`ρ = |P_h|`; the whole circle when `ρ ≤ L`), widened by a relative 1e-6.
 //!
-//! The circle is cut into `GRID` arcs. On an arc of half-width `r` around each end point,
-//! Taylor's theorem with the global bound `M3 = Σ k³ (|h_k| + |h'_k|)` on `|H'''|` bounds
-//! `|H|` and `|H'|` from below: an arc where `|H|` stays above its error bound holds no root;
-//! an arc where `|H'|` stays above its error bound with one sign is strictly monotone, so it
-//! holds exactly one root if the end values (beyond their error bound) differ in sign, none
-//! otherwise. Undecided arcs are bisected. An arc narrower than [`MIN_ARC`] undecided (two
-//! roots closer than that: a near-double root, e.g. two solutions merging at a workspace
-//! boundary), a root with `|C|` or `|Dt|` too small to recover from (the `τ = c5 c6 = 0` family
-//! at `C = 0`, where `k = A/C` is ∞), a vanishing `H` (`ŷ` vertical, `P` on the first axis) —
-//! each makes [`roots`] give up with a reason, and the caller (the complete solver) runs the
-//! interval subdivision instead. So an answer from here is certified whenever it is given.
+//! *Values.* `H`, `H'`, `H''` at a point come from the scalar formulas above evaluated on
+//! second-order jets in θ1 ([`local`]) with a rigorous running error bound per component
+//! (standard model `fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`, second-order terms kept;
+//! `sin_cos` within 2u). This matters: on the arcs `F` is of order `L⁴` while its Fourier
+//! coefficients are of order `ρ⁴`, so any evaluation through the global coefficients loses
+//! about 8 digits and cannot separate the close roots the narrow arcs hold.
+//!
+//! *Taylor bound.* The third derivative is bounded globally by `M3 = Σ k³ (|c_k| + |s_k| +
+//! err_k)` from the coefficients of `H` (products on fixed arrays, exact division by `C` twice
+//! in the exponential form; `err_k = COEFF_GAMMA · M_k` with `M_k` the same pipeline on
+//! absolute values, `COEFF_GAMMA` = 1e-12 ≈ 4,500u against fewer than 300 dependent operations
+//! per coefficient, and the dropped coefficients above degree 6 added in full). It only
+//! multiplies `r³`, so its pessimism costs bisections, never correctness.
+//!
+//! *Isolation.* Each arc is cut into `ARC_GRID` pieces (the whole circle into `GRID`). A
+//! piece of half-width `r` whose end expansions keep `|H|` above its error bound (same sign at
+//! both ends) holds no root; one whose end expansions keep `H'` away from 0 with one sign is
+//! strictly monotone. Other pieces are bisected. A maximal run of consecutive monotone pieces
+//! with one sign of `H'` holds at most one root, and exactly one if the signs of `H` at its
+//! ends — which must be certain, i.e. beyond the error bound — differ; the root is then
+//! refined by safeguarded Newton inside the run. A piece narrower than [`MIN_ARC`] still
+//! undecided or a run end with an uncertain sign (a near-double root, e.g. two solutions
+//! merging at a workspace boundary), a root with `|C|` or `|Dt|` too small to recover from
+//! (the `τ = c5 c6 = 0` family at `C = 0`, where `k = A/C` is ∞), a degenerate `H` (`ŷ`
+//! vertical) — each makes [`roots`] give up with a reason, and the caller (the complete
+//! solver) runs the interval subdivision instead. So an answer from here is certified
+//! whenever it is given.
 
 use std::f64::consts::PI;
 
@@ -89,10 +103,6 @@ pub const MAX_ROOTS: usize = 2 * H_DEGREE;
 
 /// Relative rounding-error bound of a coefficient of `H` (see the module docs).
 const COEFF_GAMMA: f64 = 1e-12;
-
-/// Evaluation-error factor of `H` and its derivatives at a point (cos/sin recurrences and
-/// the sums, relative to the coefficients' magnitudes).
-const EVAL_GAMMA: f64 = 1e-13;
 
 /// Number of arcs of the initial isolation grid when θ1 ranges over the whole circle.
 const GRID: usize = 64;
@@ -294,76 +304,85 @@ struct HPoly {
     /// Error bound of coefficient `k` (of `|Δc_k| + |Δs_k|`).
     err: [f64; H_DEGREE + 1],
     /// `Σ k^j (|c_k| + |s_k| + err_k)` for `j = 0..=3`.
-    norms: [f64; 4],
+    /// `Σ k^j (|c_k| + |s_k| + err_k)`, `j = 0..=6` (bounds on `|H^(j)|` everywhere).
+    norms: [f64; 7],
 }
 
 /// Value and first two derivatives of `H` at `θ`, and bounds on their errors.
 #[derive(Clone, Copy, Debug)]
 struct Eval {
-    d: [f64; 3],
-    e: [f64; 3],
+    /// `H` and its derivatives of orders 1..=5.
+    d: [f64; 6],
+    /// Error bounds of `d`.
+    e: [f64; 6],
 }
 
 impl HPoly {
-    fn eval_with(&self, cs: &[(f64, f64); H_DEGREE + 1]) -> Eval {
-        let (mut v, mut d1, mut d2) = (0.0, 0.0, 0.0);
-        for k in 0..=H_DEGREE {
-            let (ck, sk) = cs[k];
-            let kf = k as f64;
-            let a = self.c[k] * ck + self.s[k] * sk;
-            let b = self.s[k] * ck - self.c[k] * sk;
-            v += a;
-            d1 += kf * b;
-            d2 -= kf * kf * a;
-        }
-        let e0 = self.norms[0] * EVAL_GAMMA;
-        let mut e = [0.0; 3];
-        let mut kp = [0.0; 3];
-        for k in 0..=H_DEGREE {
-            let kf = k as f64;
-            kp[0] += self.err[k];
-            kp[1] += kf * self.err[k];
-            kp[2] += kf * kf * self.err[k];
-        }
-        e[0] = kp[0] + e0;
-        e[1] = kp[1] + self.norms[1] * EVAL_GAMMA;
-        e[2] = kp[2] + self.norms[2] * EVAL_GAMMA;
-        Eval { d: [v, d1, d2], e }
-    }
-
-    fn eval(&self, theta: f64) -> Eval {
-        let (s, c) = theta.sin_cos();
-        let mut cs = [(1.0, 0.0); H_DEGREE + 1];
+    /// Derivatives of orders 2..=5 of `H` at `θ` from the coefficients (slots 2..=5), with
+    /// error bounds: the coefficients' own plus the evaluation's. (Value and first derivative
+    /// come from [`local`], far more accurately.)
+    fn high(&self, theta: f64) -> ([f64; 6], [f64; 6]) {
+        let (s1, c1) = theta.sin_cos();
+        let (mut ck, mut sk) = (1.0, 0.0);
+        let mut d = [0.0; 6];
+        let mut e = [0.0; 6];
         for k in 1..=H_DEGREE {
-            let (pc, ps) = cs[k - 1];
-            cs[k] = (pc * c - ps * s, pc * s + ps * c);
+            (ck, sk) = (ck * c1 - sk * s1, ck * s1 + sk * c1);
+            let kf = k as f64;
+            let (c, s) = (self.c[k], self.s[k]);
+            let mut w = kf * kf;
+            for (j, dj) in d.iter_mut().enumerate().skip(2) {
+                // d^j/dθ^j (c cos kθ + s sin kθ) = k^j (c cos(kθ + jπ/2) + s sin(kθ + jπ/2)).
+                let t = match j % 4 {
+                    0 => c * ck + s * sk,
+                    1 => -c * sk + s * ck,
+                    2 => -c * ck - s * sk,
+                    _ => c * sk - s * ck,
+                };
+                *dj += w * t;
+                e[j] += w * (self.err[k] + 1e-14 * (c.abs() + s.abs()));
+                w *= kf;
+            }
         }
-        self.eval_with(&cs)
+        (d, e)
+    }
+}
+
+#[cfg(test)]
+impl HPoly {
+    /// `H(θ)` from the coefficients (tests only: the solver evaluates [`local`]).
+    fn value(&self, theta: f64) -> f64 {
+        (0..=H_DEGREE)
+            .map(|k| {
+                let (s, c) = (k as f64 * theta).sin_cos();
+                self.c[k] * c + self.s[k] * s
+            })
+            .sum()
     }
 }
 
 /// Unit roundoff of `f64` (round to nearest).
 const U: f64 = f64::EPSILON / 2.0;
 
-/// A second-order jet in θ1 (value, first, second derivative) with absolute error bounds
-/// on each component, propagated by running error analysis in the standard model of
-/// floating-point arithmetic (`fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`), second-order terms
-/// included, so the bounds are rigorous for the computed inputs.
+/// A first-order jet in θ1 (value and derivative) with absolute error bounds on each
+/// component, propagated by running error analysis in the standard model of floating-point
+/// arithmetic (`fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`), second-order terms included, so the
+/// bounds are rigorous for the computed inputs.
 #[derive(Clone, Copy, Debug)]
 struct J {
-    v: [f64; 3],
-    e: [f64; 3],
+    v: [f64; 2],
+    e: [f64; 2],
 }
 
 impl J {
     /// `c0 + cc cos θ + ss sin θ` from the jets of `cos θ` and `sin θ` (each component of
     /// which `sin_cos` gives to within 2 units roundoff; the `θ` argument itself is exact).
-    fn lin(c0: f64, cc: f64, ss: f64, cj: &[f64; 3], sj: &[f64; 3]) -> J {
+    fn lin(c0: f64, cc: f64, ss: f64, cj: &[f64; 2], sj: &[f64; 2]) -> J {
         let mut j = J {
-            v: [0.0; 3],
-            e: [0.0; 3],
+            v: [0.0; 2],
+            e: [0.0; 2],
         };
-        for i in 0..3 {
+        for i in 0..2 {
             j.v[i] = cc * cj[i] + ss * sj[i];
             j.e[i] = 4.0 * U * ((cc * cj[i]).abs() + (ss * sj[i]).abs());
         }
@@ -373,13 +392,13 @@ impl J {
     }
     fn cst(x: f64) -> J {
         J {
-            v: [x, 0.0, 0.0],
-            e: [U * x.abs(), 0.0, 0.0],
+            v: [x, 0.0],
+            e: [U * x.abs(), 0.0],
         }
     }
     fn add(&self, o: &J) -> J {
         let mut j = *self;
-        for i in 0..3 {
+        for i in 0..2 {
             j.v[i] += o.v[i];
             j.e[i] += o.e[i] + U * j.v[i].abs();
         }
@@ -387,7 +406,7 @@ impl J {
     }
     fn sub(&self, o: &J) -> J {
         let mut j = *self;
-        for i in 0..3 {
+        for i in 0..2 {
             j.v[i] -= o.v[i];
             j.e[i] += o.e[i] + U * j.v[i].abs();
         }
@@ -395,7 +414,7 @@ impl J {
     }
     fn scale(&self, x: f64) -> J {
         let mut j = *self;
-        for i in 0..3 {
+        for i in 0..2 {
             j.v[i] *= x;
             j.e[i] = j.e[i] * x.abs() + U * j.v[i].abs();
         }
@@ -406,34 +425,26 @@ impl J {
         let (ea, eb) = (&self.e, &o.e);
         // Error of one product x·y with errors ex, ey.
         let pe = |x: f64, ex: f64, y: f64, ey: f64| x.abs() * ey + y.abs() * ex + ex * ey;
-        let v = [
-            a[0] * b[0],
-            a[1] * b[0] + a[0] * b[1],
-            a[2] * b[0] + 2.0 * a[1] * b[1] + a[0] * b[2],
-        ];
+        let v = [a[0] * b[0], a[1] * b[0] + a[0] * b[1]];
         let t1 = (a[1] * b[0]).abs() + (a[0] * b[1]).abs();
-        let t2 = (a[2] * b[0]).abs() + 2.0 * (a[1] * b[1]).abs() + (a[0] * b[2]).abs();
         J {
             v,
             e: [
                 pe(a[0], ea[0], b[0], eb[0]) + U * v[0].abs(),
                 pe(a[1], ea[1], b[0], eb[0]) + pe(a[0], ea[0], b[1], eb[1]) + 3.0 * U * t1,
-                pe(a[2], ea[2], b[0], eb[0])
-                    + 2.0 * pe(a[1], ea[1], b[1], eb[1])
-                    + pe(a[0], ea[0], b[2], eb[2])
-                    + 5.0 * U * t2,
             ],
         }
     }
 }
 
-/// `H = F/C²` and its first two derivatives at `θ` from the scalar formulas of the module
-/// docs (no global coefficients: the error bound is relative to the *local* size of the
-/// terms, which on the arcs `|A| ≤ L` is far below the coefficients' scale).
-fn local(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta: f64) -> Eval {
+/// `H = F/C²` and its derivatives up to order 5 at `θ`: value and first derivative from the
+/// scalar formulas of the module docs on jets (error bounds relative to the *local* size of
+/// the terms, which on the arcs `|A| ≤ L` is far below the coefficients' scale), orders 2..=5
+/// from the coefficients ([`HPoly::high`]).
+fn local(h: &HPoly, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta: f64) -> Eval {
     let (s, c) = theta.sin_cos();
-    let cj = [c, -s, -c];
-    let sj = [s, c, -s];
+    let cj = [c, -s];
+    let sj = [s, c];
     let (l, l2, l3) = (k.l, k.l2, k.l3);
     let a_ = J::lin(0.0, p[1], -p[0], &cj, &sj);
     let b_ = J::lin(0.0, y[0], y[1], &cj, &sj);
@@ -460,27 +471,22 @@ fn local(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta: f64) -> Eval
     let (f, g) = (f.v, cc.v);
     let h0 = f[0] / g[0];
     let h1 = (f[1] - h0 * g[1]) / g[0];
-    let h2 = (f[2] - 2.0 * h1 * g[1] - h0 * g[2]) / g[0];
-    let e0 = (ef[0] + h0.abs() * eg[0]) / g[0] + 4.0 * U * h0.abs();
-    let e1 = (ef[1] + e0 * g[1].abs() + h0.abs() * eg[1] + h1.abs() * eg[0]) / g[0]
+    // First order in the errors, with a factor 2 for the neglected second-order terms.
+    let e0 = 2.0 * (ef[0] + h0.abs() * eg[0]) / g[0] + 4.0 * U * h0.abs();
+    let e1 = 2.0 * (ef[1] + e0 * g[1].abs() + h0.abs() * eg[1] + h1.abs() * eg[0]) / g[0]
         + 6.0 * U * h1.abs();
-    let e2 = (ef[2]
-        + 2.0 * e1 * g[1].abs()
-        + 2.0 * h1.abs() * eg[1]
-        + e0 * g[2].abs()
-        + h0.abs() * eg[2]
-        + h2.abs() * eg[0])
-        / g[0]
-        + 8.0 * U * h2.abs();
-    let d = [h0, h1, h2];
-    let e = [e0, e1, e2];
-    if d.iter().chain(e.iter()).all(|x| x.is_finite()) {
+    let (mut d, mut e) = h.high(theta);
+    d[0] = h0;
+    d[1] = h1;
+    e[0] = e0;
+    e[1] = e1;
+    if d.iter().chain(e.iter()).all(|x| x.is_finite()) && g[0] > eg[0] {
         Eval { d, e }
     } else {
-        // C = 0 exactly: nothing is known here.
+        // C ≈ 0: nothing is known here.
         Eval {
-            d: [0.0; 3],
-            e: [f64::INFINITY; 3],
+            d: [0.0; 6],
+            e: [f64::INFINITY; 6],
         }
     }
 }
@@ -578,7 +584,7 @@ fn build(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) -> Option<HPoly> {
         c: [0.0; H_DEGREE + 1],
         s: [0.0; H_DEGREE + 1],
         err: [0.0; H_DEGREE + 1],
-        norms: [0.0; 4],
+        norms: [0.0; 7],
     };
     for kk in 0..=n - 2 {
         let (c, s_, e) = if kk == 0 {
@@ -600,10 +606,11 @@ fn build(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) -> Option<HPoly> {
     for kk in 0..=H_DEGREE {
         let m = h.c[kk].abs() + h.s[kk].abs() + h.err[kk];
         let kf = kk as f64;
-        h.norms[0] += m;
-        h.norms[1] += kf * m;
-        h.norms[2] += kf * kf * m;
-        h.norms[3] += kf * kf * kf * m;
+        let mut w = m;
+        for j in 0..7 {
+            h.norms[j] += w;
+            w *= kf;
+        }
     }
     Some(h)
 }
@@ -689,21 +696,24 @@ enum Kind {
 /// undecided.
 fn classify(h: &HPoly, lo: &Eval, hi: &Eval, half: f64) -> Option<Kind> {
     let r = half;
-    let m3 = h.norms[3];
-    let excl = |e: &Eval| {
-        e.d[0].abs()
-            - e.e[0]
-            - (e.d[1].abs() + e.e[1]) * r
-            - (e.d[2].abs() + e.e[2]) * r * r / 2.0
-            - m3 * r * r * r / 6.0
-            > 0.0
+    let m6 = h.norms[6];
+    // Lower bound of |H^(j)| on the half-piece from the expansion at `e` to order 5 with the
+    // global bound on |H^(6)|: |H^(j)(x)| ≥ |d_j| − e_j − Σ_{i>j} (|d_i| + e_i) r^(i−j)/(i−j)!
+    // − M6 r^(6−j)/(6−j)!.
+    let lower = |e: &Eval, j: usize| {
+        let mut b = e.d[j].abs() - e.e[j];
+        let mut w = 1.0;
+        for i in j + 1..6 {
+            w *= r / (i - j) as f64;
+            b -= (e.d[i].abs() + e.e[i]) * w;
+        }
+        w *= r / (6 - j) as f64;
+        b - m6 * w
     };
-    if excl(lo) && excl(hi) && (lo.d[0] > 0.0) == (hi.d[0] > 0.0) {
+    if lower(lo, 0) > 0.0 && lower(hi, 0) > 0.0 && (lo.d[0] > 0.0) == (hi.d[0] > 0.0) {
         return Some(Kind::Excluded);
     }
-    let mono =
-        |e: &Eval| e.d[1].abs() - e.e[1] - (e.d[2].abs() + e.e[2]) * r - m3 * r * r / 2.0 > 0.0;
-    if mono(lo) && mono(hi) && (lo.d[1] > 0.0) == (hi.d[1] > 0.0) {
+    if lower(lo, 1) > 0.0 && lower(hi, 1) > 0.0 && (lo.d[1] > 0.0) == (hi.d[1] > 0.0) {
         return Some(Kind::Monotone(lo.d[1] > 0.0));
     }
     None
@@ -722,13 +732,23 @@ const MAX_ARCS: usize = 512;
 
 /// The root of `H` in `[lo, hi]` where `H` is strictly monotone with a sign change:
 /// safeguarded Newton to the last bits.
-fn refine(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, mut lo: f64, mut hi: f64, flo: f64) -> f64 {
+fn refine(
+    h: &HPoly,
+    p: &[f64; 3],
+    y: &[f64; 3],
+    k: &ArticulatedLengths,
+    mut lo: f64,
+    mut hi: f64,
+    flo: f64,
+) -> f64 {
     let pos_lo = flo > 0.0;
     let mut x = 0.5 * (lo + hi);
     for _ in 0..60 {
-        let e = local(p, y, k, x);
+        let e = local(&h, p, y, k, x);
         let v = e.d[0];
-        if v == 0.0 {
+        // Within the evaluation error nothing is gained by iterating further (the solution
+        // is polished on the full system afterwards).
+        if v.abs() <= e.e[0] {
             return x;
         }
         if (v > 0.0) == pos_lo {
@@ -740,7 +760,7 @@ fn refine(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, mut lo: f64, mut h
         if !(nx > lo && nx < hi) {
             nx = 0.5 * (lo + hi);
         }
-        if (nx - x).abs() <= 1e-16 * (1.0 + x.abs()) || hi - lo <= 4e-16 {
+        if (nx - x).abs() <= 1e-15 * (1.0 + x.abs()) || hi - lo <= 4e-15 {
             return nx;
         }
         x = nx;
@@ -789,8 +809,8 @@ pub fn roots(
         1
     };
     let zero = Eval {
-        d: [0.0; 3],
-        e: [0.0; 3],
+        d: [0.0; 6],
+        e: [0.0; 6],
     };
     let blank = Arc {
         lo: 0.0,
@@ -807,7 +827,7 @@ pub fn roots(
         // left half first, so `arcs` comes out in order.
         let mut n_arcs = 0usize;
         let step = (seg_hi - seg_lo) / n_grid as f64;
-        let mut e_lo = local(p, y, k, seg_lo);
+        let mut e_lo = local(&h, p, y, k, seg_lo);
         let e_end = e_lo;
         for j in 0..n_grid {
             let lo = seg_lo + step * j as f64;
@@ -819,7 +839,7 @@ pub fn roots(
             let e_hi = if j + 1 == n_grid && n_segments == 1 {
                 e_end
             } else {
-                local(p, y, k, hi)
+                local(&h, p, y, k, hi)
             };
             stack[0] = (lo, hi, e_lo, e_hi);
             e_lo = e_hi;
@@ -844,7 +864,7 @@ pub fn roots(
                             return Err(GiveUp::NearDoubleRoot);
                         }
                         let mid = 0.5 * (lo + hi);
-                        let em = local(p, y, k, mid);
+                        let em = local(&h, p, y, k, mid);
                         stack[top] = (mid, hi, em, eh);
                         stack[top + 1] = (lo, mid, el, em);
                         top += 2;
@@ -863,7 +883,7 @@ pub fn roots(
                 if *n >= MAX_ROOTS {
                     return Err(GiveUp::TooManyRoots);
                 }
-                found[*n] = refine(p, y, k, run.0, end, run.1);
+                found[*n] = refine(&h, p, y, k, run.0, end, run.1);
                 *n += 1;
             }
             Ok(())
@@ -930,9 +950,7 @@ pub fn roots(
 mod tests {
     use super::*;
 
-    /// The polynomial `H` times `C` equals `Xc² + Xs² − Dt²` from the scalar formulas.
-    #[test]
-    fn h_times_c_is_the_scalar_f() {
+    fn setup() -> ([f64; 3], [f64; 3], ArticulatedLengths) {
         let p = [0.7, -0.4, 0.9];
         let yv = [0.3f64, 0.5, -0.8];
         let nrm = (yv[0] * yv[0] + yv[1] * yv[1] + yv[2] * yv[2]).sqrt();
@@ -943,16 +961,66 @@ mod tests {
             l3: 0.8,
             l: 0.041,
         };
+        (p, y, k)
+    }
+
+    /// The coefficients of `H` times `C²` reproduce `Xc² + Xs² − Dt²` from the scalar
+    /// formulas (so the division by `C²` is exact and the dropped coefficients are noise),
+    /// and the jets of [`local`] agree with the coefficients and with central differences.
+    #[test]
+    fn coefficients_jets_and_scalar_formula_agree() {
+        let (p, y, k) = setup();
         let h = build(&p, &y, &k).unwrap();
+        let scale = h.norms[0];
         for i in 0..50 {
             let th = -3.0 + 0.123 * i as f64;
             let q = at_theta(&p, &y, &k, th);
             let f = q.xc * q.xc + q.xs * q.xs - q.dt * q.dt;
-            let hv = h.eval(th).d[0] * q.c_ * q.c_;
+            let hv = h.value(th);
             assert!(
-                (f - hv).abs() <= 1e-12 * h.norms[0],
-                "θ = {th}: F = {f}, C·H = {hv}"
+                (f - hv * q.c_ * q.c_).abs() <= 1e-12 * scale,
+                "θ = {th}: F = {f}, C²·H = {}",
+                hv * q.c_ * q.c_
             );
+            let e = local(&h, &p, &y, &k, th);
+            assert!((e.d[0] - hv).abs() <= 1e-10 * scale, "θ = {th}");
+            let step = 1e-5;
+            let (lo, hi) = (local(&h, &p, &y, &k, th - step), local(&h, &p, &y, &k, th + step));
+            let d1 = (hi.d[0] - lo.d[0]) / (2.0 * step);
+            let d2 = (hi.d[0] - 2.0 * e.d[0] + lo.d[0]) / (step * step);
+            assert!((d1 - e.d[1]).abs() <= 1e-6 * scale, "θ = {th}: H' {d1} vs {}", e.d[1]);
+            assert!((d2 - e.d[2]).abs() <= 1e-3 * scale, "θ = {th}: H'' {d2} vs {}", e.d[2]);
+            // The error bounds are small but not zero.
+            assert!(e.e.iter().all(|x| *x > 0.0 && *x < 1e-9 * scale));
+        }
+    }
+
+    /// Every root `roots` reports satisfies the reduced system `g1 = g2 = 0` of the module
+    /// docs, written out here independently from `W = P − σ L (ẑ_F + ŷ)/|ẑ_F + ŷ|`.
+    #[test]
+    fn roots_solve_the_reduced_system() {
+        let (p, y, k) = setup();
+        let mut out = [ArmRoot {
+            x: [0.0; 3],
+            sigma: 0.0,
+        }; MAX_ROOTS];
+        let n = roots(&p, &y, &k, &mut out).unwrap();
+        assert!(n >= 2 && n % 2 == 0, "{n} roots");
+        for r in &out[..n] {
+            let [t1, t2, t3] = r.x;
+            let psi = t2 + t3;
+            let (s1, c1) = t1.sin_cos();
+            let (sp, cp) = psi.sin_cos();
+            let z = [c1 * cp, s1 * cp, sp];
+            let v = [z[0] + y[0], z[1] + y[1], z[2] + y[2]];
+            let nn = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let w: Vec<f64> = (0..3).map(|i| p[i] - r.sigma * k.l * v[i] / nn).collect();
+            // Forearm origin of the arm (θ1, θ2, θ3): (L1 + L2 c2 + L3 cψ) e + (L2 s2 + L3 sψ) ẑ0.
+            let reach = k.l1 + k.l2 * t2.cos() + k.l3 * cp;
+            let f = [c1 * reach, s1 * reach, k.l2 * t2.sin() + k.l3 * sp];
+            for i in 0..3 {
+                assert!((w[i] - f[i]).abs() < 1e-10, "root {r:?}: W {w:?} vs arm {f:?}");
+            }
         }
     }
 }

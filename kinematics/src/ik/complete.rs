@@ -2075,6 +2075,20 @@ fn articulated_polynomial(
             )));
         }
     }
+    // Near the wrist singularity τ = c5 c6 = 0 (θ6 = ±90° is a continuum in θ5) the
+    // subdivision's second chart classifies solutions and continua; this path does not.
+    let WristStructure::Duj { joints, .. } = setup.structure.wrist else {
+        return Ok(Err("no DUJ wrist".into()));
+    };
+    let near_tau0 = stats
+        .solutions
+        .iter()
+        .any(|s| (s.joints[joints[1]].cos() * s.joints[joints[2]].cos()).abs() < 1e-6);
+    if near_tau0 || stats.singular_skipped > 0 || !stats.singular_continua.is_empty() {
+        return Ok(Err(
+            "a solution at (or within 1e-6 of) the wrist singularity c5 c6 = 0".into(),
+        ));
+    }
     Ok(Ok(()))
 }
 
@@ -2125,6 +2139,42 @@ impl CompleteSolver<'_> {
     /// check of the restricted domain.
     pub fn solve_full_domain(&self, target: &Matrix4<f64>) -> Result<CompleteSolve, IkError> {
         self.solve_domain(target, [false; 4], false, false)
+    }
+
+    /// The articulated θ1-polynomial path alone ([`crate::ik::articulated_poly`]): `Ok(Ok(_))`
+    /// with a certified complete answer ([`Reduction::ThetaPolynomial`]), `Ok(Err(reason))`
+    /// when it gives up (then use [`CompleteSolver::solve`], which runs the subdivision), or
+    /// `Ok(Err(_))` for the other arms. Errors: a bad pose.
+    pub fn solve_polynomial(
+        &self,
+        target: &Matrix4<f64>,
+    ) -> Result<Result<CompleteSolve, String>, IkError> {
+        validate_pose(target)?;
+        if self.l == 0.0 || self.structure.arm.solver != ArmSolver::Articulated {
+            return Ok(Err("not an articulated arm with an offset DUJ wrist".into()));
+        }
+        let setup = self.setup(target);
+        let mut stats = CompleteSolve {
+            solutions: Vec::new(),
+            reduction: Reduction::Subdivision,
+            certified: true,
+            reduced_roots: 0,
+            certified_roots: 0,
+            unresolved_boxes: 0,
+            boxes: 0,
+            singular_skipped: 0,
+            singular_continua: Vec::new(),
+            capped: false,
+            excluded_by_n: 0,
+            polynomial_gave_up: None,
+        };
+        Ok(match articulated_polynomial(&setup, &mut stats)? {
+            Ok(()) => {
+                sort_lexicographic(&mut stats.solutions);
+                Ok(stats)
+            }
+            Err(reason) => Err(reason),
+        })
     }
 
     /// Today's articulated method alone: [`CompleteSolver::solve`] with the interval

@@ -807,6 +807,14 @@ impl<'a> PreparedSolver<'a> {
     /// Every solution, not sorted, and whether the set is already distinct (the
     /// all-certified path: one configuration per contracting (branch, class) and wrist twin).
     fn found(&self, pose: &Matrix4<f64>) -> Result<(Vec<Solution>, bool, Completeness), IkError> {
+        // Articulated: the θ1 polynomial first (certified, distinct, sorted); the
+        // certificate / iteration / subdivision path only where it gives up.
+        if matches!(self.iteration.kind, Loop::Articulated { .. })
+            && let Ok(all) = self.complete.solve_polynomial(pose)?
+        {
+            let completeness = all.completeness();
+            return Ok((all.into_result()?, true, completeness));
+        }
         let cert = self.certified(pose)?;
         if let Some(cert) = cert
             && let Some(fast) = self.fast_runs(pose, &cert)

@@ -78,6 +78,7 @@ struct Tally {
     gave_up: usize,
     solutions: usize,
     oracle_uncertified: usize,
+    double_root_generators: usize,
 }
 
 fn run(family: Family, n: usize, seed: u64) -> Tally {
@@ -136,17 +137,25 @@ fn run(family: Family, n: usize, seed: u64) -> Tally {
             new.polynomial_gave_up
         );
         for s in &old.solutions {
+            if !contains(&r, &new.solutions, &s.joints, 1e-7) {
+                for s in &new.solutions { eprintln!("new {:?} {:e} {:e}", s.joints, s.position_error, s.orientation_error); }
+                for s in &old.solutions { eprintln!("old {:?} {:e} {:e}", s.joints, s.position_error, s.orientation_error); }
+            }
             assert!(
                 contains(&r, &new.solutions, &s.joints, 1e-7),
                 "{family:?} #{i} q = {q:?}: subdivision solution {:?} missing",
                 s.joints
             );
         }
-        if new.singular_continua.is_empty() {
+        if new.singular_continua.is_empty() && !contains(&r, &new.solutions, &q, 1e-6) {
+            // Only at the elbow singularity θ3 = 0 or π exactly, a double root of the reduced
+            // system that the pose's rounding may turn into a complex pair: then the oracle
+            // has no solution there either.
             assert!(
-                contains(&r, &new.solutions, &q, 1e-6),
+                q[2].sin().abs() < 1e-9 && !contains(&r, &old.solutions, &q, 1e-6),
                 "{family:?} #{i}: generating configuration {q:?} missing"
             );
+            t.double_root_generators += 1;
         }
         assert_eq!(new.singular_continua.len(), old.singular_continua.len());
     }

@@ -743,12 +743,10 @@ fn refine(
 ) -> f64 {
     let pos_lo = flo > 0.0;
     let mut x = 0.5 * (lo + hi);
-    for _ in 0..60 {
+    for _ in 0..40 {
         let e = local(&h, p, y, k, x);
         let v = e.d[0];
-        // Within the evaluation error nothing is gained by iterating further (the solution
-        // is polished on the full system afterwards).
-        if v.abs() <= e.e[0] {
+        if v == 0.0 {
             return x;
         }
         if (v > 0.0) == pos_lo {
@@ -760,7 +758,8 @@ fn refine(
         if !(nx > lo && nx < hi) {
             nx = 0.5 * (lo + hi);
         }
-        if (nx - x).abs() <= 1e-15 * (1.0 + x.abs()) || hi - lo <= 4e-15 {
+        // A step at the rounding level of x (|x| ≤ 2π): converged.
+        if (nx - x).abs() <= 4e-16 * (1.0 + x.abs()) || hi - lo <= 4e-15 {
             return nx;
         }
         x = nx;

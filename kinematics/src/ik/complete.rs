@@ -2066,8 +2066,34 @@ fn articulated_polynomial(
     stats.reduced_roots = n;
     stats.certified_roots = n;
     for r in &roots[..n] {
+        // Polish (θ1, ψ) on chart 1's reduced system (the root of H is only as accurate as
+        // H's conditioning allows); keep the closed-form recovery if Newton does not settle.
+        let art = Art {
+            p,
+            y,
+            sl: r.sigma * setup.l,
+            l1,
+            l2,
+            l3,
+            n_min: 0.0,
+            skip: 0,
+        };
+        let mut x = r.x;
+        if let Some(v) = art.newton(Vector2::new(r.x[0], r.x[1] + r.x[2])) {
+            let (t1, psi) = (v.x, v.y);
+            let (s1, c1) = t1.sin_cos();
+            let (sp, cp) = psi.sin_cos();
+            let z = Vector3::new(c1 * cp, s1 * cp, sp);
+            let nz = (z + setup.y).norm();
+            let w = setup.p - (z + setup.y) * (r.sigma * setup.l / nz);
+            let reach = c1 * w.x + s1 * w.y - l1;
+            let t2 = (w.z - l3 * sp).atan2(reach - l3 * cp);
+            if nz > 0.0 && t2.is_finite() {
+                x = [t1, t2, psi - t2];
+            }
+        }
         let before = stats.solutions.len() + stats.singular_continua.len();
-        finish(setup, &[Candidate::isolated(r.x)], stats)?;
+        finish(setup, &[Candidate::isolated(x)], stats)?;
         if stats.solutions.len() + stats.singular_continua.len() == before {
             return Ok(Err(format!(
                 "the certified root θ1 = {:.12} of the θ1 polynomial gave no new FK-verified solution",

@@ -122,11 +122,6 @@ fn run(family: Family, n: usize, seed: u64) -> Tally {
             let e = (r.fk(&s.joints).unwrap() - pose).abs().max();
             assert!(e < 1e-9, "{family:?} #{i}: FK error {e}");
         }
-        if new.solutions.len() != old.solutions.len() {
-            for s in &new.solutions { eprintln!("new {:?}", s.joints); }
-            for s in &old.solutions { eprintln!("old {:?}", s.joints); }
-            for s in &old.singular_continua { eprintln!("old continuum {:?}", s.joints); }
-        }
         assert_eq!(
             new.solutions.len(),
             old.solutions.len(),
@@ -137,10 +132,6 @@ fn run(family: Family, n: usize, seed: u64) -> Tally {
             new.polynomial_gave_up
         );
         for s in &old.solutions {
-            if !contains(&r, &new.solutions, &s.joints, 1e-7) {
-                for s in &new.solutions { eprintln!("new {:?} {:e} {:e}", s.joints, s.position_error, s.orientation_error); }
-                for s in &old.solutions { eprintln!("old {:?} {:e} {:e}", s.joints, s.position_error, s.orientation_error); }
-            }
             assert!(
                 contains(&r, &new.solutions, &s.joints, 1e-7),
                 "{family:?} #{i} q = {q:?}: subdivision solution {:?} missing",
@@ -193,37 +184,4 @@ fn polynomial_matches_subdivision_many_poses() {
         let t = run(family, 2000, seed);
         eprintln!("{family:?}: {t:?}");
     }
-}
-
-#[test]
-#[ignore = "diagnostic timing"]
-fn zz_timing_diagnostic() {
-    use kinematics::ik::articulated_poly::{ArmRoot, ArticulatedLengths, MAX_ROOTS, roots};
-    let r = robot("articulated-duj");
-    let solver = CompleteSolver::new(&r).unwrap();
-    let mut rng = SplitMix64::new(7);
-    let poses: Vec<_> = (0..1024)
-        .map(|_| r.fk(&sample(&mut rng, Family::Uniform)).unwrap())
-        .collect();
-    let k = ArticulatedLengths { l1: 0.2, l2: 1.0, l3: 0.8, l: 0.041 };
-    let mut t_roots = Vec::new();
-    let mut t_full = Vec::new();
-    for pose in &poses {
-        let p = [pose[(0, 3)], pose[(1, 3)], pose[(2, 3)]];
-        let y = [pose[(0, 1)], pose[(1, 1)], pose[(2, 1)]];
-        let mut out = [ArmRoot { x: [0.0; 3], sigma: 0.0 }; MAX_ROOTS];
-        let s = std::time::Instant::now();
-        for _ in 0..10 {
-            std::hint::black_box(roots(&p, &y, &k, &mut out).ok());
-        }
-        t_roots.push(s.elapsed().as_secs_f64() / 10.0 * 1e6);
-        let s = std::time::Instant::now();
-        for _ in 0..3 {
-            std::hint::black_box(solver.solve_polynomial(pose).ok());
-        }
-        t_full.push(s.elapsed().as_secs_f64() / 3.0 * 1e6);
-    }
-    t_roots.sort_by(f64::total_cmp);
-    t_full.sort_by(f64::total_cmp);
-    eprintln!("roots: median {:.2} p99 {:.2}; full: median {:.2} p99 {:.2}", t_roots[512], t_roots[1013], t_full[512], t_full[1013]);
 }

@@ -86,7 +86,16 @@
 //! numerically one double root anyway (at `τ ≈ 0` both signs of `u_z` are tried, so the pair
 //! `±ε` is not lost when merged).
 //!
-//! *Articulated*: for each chart and label the domain is covered by boxes — chart 1 only on
+//! *Articulated, first*: [`CompleteSolver::solve`] eliminates `ψ` and `σ` exactly and
+//! isolates every real root of one trigonometric polynomial of degree 6 in θ1 with a
+//! certificate ([`crate::ik::articulated_poly`]; [`Reduction::ThetaPolynomial`]); each root is
+//! polished on chart 1 below and finished as the subdivision's roots are. Where that path
+//! gives up (two roots it cannot separate, a root at the wrist singularity `c5 c6 ≈ 0`, a
+//! root giving no FK-verified solution; the reason is in
+//! [`CompleteSolve::polynomial_gave_up`]) the subdivision below runs instead;
+//! [`CompleteSolver::solve_subdivision`] runs only the subdivision (the tests' oracle).
+//!
+//! *Articulated, subdivision*: for each chart and label the domain is covered by boxes — chart 1 only on
 //! the two arcs `|e⊥·P| ≤ L` in θ1 (exact: `e⊥·W = 0` and `W = P − L u`), the whole circle
 //! when `P` is within `L` of the first axis — and subdivided with interval arithmetic
 //! (outward-rounded to the last bit; `sin`/`cos` enclosures widened by `1e-15`, above libm's

@@ -43,7 +43,10 @@
 //! (FK-verified, and only if they are as many as the certificate says); the other branches'
 //! from the complete solver restricted to them ([`CompleteSolver::solve_except`]: interval
 //! boxes lying wholly on a settled branch are dropped). With every branch settled no
-//! subdivision runs at all; with none, it is the complete solver as before.
+//! subdivision runs at all. For the articulated arm, when not every branch is settled, the
+//! θ1 polynomial ([`crate::ik::articulated_poly`], [`CompleteSolver::solve_polynomial`])
+//! answers first — certified, all branches at once — and the restricted subdivision runs only
+//! on the poses where it gives up (a near-double root, a root at `c5 c6 ≈ 0`).
 //! [`PreparedSolver::nearest`] picks the nearest of the certified runs' raw joint vectors and
 //! verifies only that one when every branch is settled (no complete solve); otherwise it is
 //! the nearest of [`PreparedSolver::solve_all`].
@@ -807,26 +810,29 @@ impl<'a> PreparedSolver<'a> {
     /// Every solution, not sorted, and whether the set is already distinct (the
     /// all-certified path: one configuration per contracting (branch, class) and wrist twin).
     fn found(&self, pose: &Matrix4<f64>) -> Result<(Vec<Solution>, bool, Completeness), IkError> {
-        // Articulated: the θ1 polynomial first (certified, distinct, sorted); the
-        // certificate / iteration / subdivision path only where it gives up.
+        let cert = self.certified(pose)?;
+        if let Some(cert) = cert
+            && cert.all
+            && let Some(fast) = self.fast_runs(pose, &cert)
+        {
+            if fast.is_empty() {
+                return Err(IkError::Unreachable {
+                    reason: "no real solution (fast-path certificate: every arm branch is out of reach of the ball |W − P| ≤ L)".into(),
+                });
+            }
+            return Ok((fast, true, Completeness::certified()));
+        }
+        // Articulated, not every branch settled: the θ1 polynomial (certified, distinct,
+        // sorted); the restricted subdivision only where it gives up.
         if matches!(self.iteration.kind, Loop::Articulated { .. })
             && let Ok(all) = self.complete.solve_polynomial(pose)?
         {
             let completeness = all.completeness();
             return Ok((all.into_result()?, true, completeness));
         }
-        let cert = self.certified(pose)?;
         if let Some(cert) = cert
             && let Some(fast) = self.fast_runs(pose, &cert)
         {
-            if cert.all {
-                if fast.is_empty() {
-                    return Err(IkError::Unreachable {
-                        reason: "no real solution (fast-path certificate: every arm branch is out of reach of the ball |W − P| ≤ L)".into(),
-                    });
-                }
-                return Ok((fast, true, Completeness::certified()));
-            }
             let mut rest = self.complete.solve_except(pose, cert.known)?;
             rest.solutions.extend(fast);
             let completeness = rest.completeness();

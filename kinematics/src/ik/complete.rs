@@ -86,7 +86,16 @@
 //! numerically one double root anyway (at `τ ≈ 0` both signs of `u_z` are tried, so the pair
 //! `±ε` is not lost when merged).
 //!
-//! *Articulated*: for each chart and label the domain is covered by boxes — chart 1 only on
+//! *Articulated, first*: [`CompleteSolver::solve`] eliminates `ψ` and `σ` exactly and
+//! isolates every real root of one trigonometric polynomial of degree 6 in θ1 with a
+//! certificate ([`crate::ik::articulated_poly`]; [`Reduction::ThetaPolynomial`]); each root is
+//! polished on chart 1 below and finished as the subdivision's roots are. Where that path
+//! gives up (two roots it cannot separate, a root at the wrist singularity `c5 c6 ≈ 0`, a
+//! root giving no FK-verified solution; the reason is in
+//! [`CompleteSolve::polynomial_gave_up`]) the subdivision below runs instead;
+//! [`CompleteSolver::solve_subdivision`] runs only the subdivision (the tests' oracle).
+//!
+//! *Articulated, subdivision*: for each chart and label the domain is covered by boxes — chart 1 only on
 //! the two arcs `|e⊥·P| ≤ L` in θ1 (exact: `e⊥·W = 0` and `W = P − L u`), the whole circle
 //! when `P` is within `L` of the first axis — and subdivided with interval arithmetic
 //! (outward-rounded to the last bit; `sin`/`cos` enclosures widened by `1e-15`, above libm's
@@ -161,6 +170,7 @@
 
 use nalgebra::{Matrix2, Matrix4, Vector2, Vector3};
 
+use crate::ik::articulated_poly;
 use crate::ik::closed_form;
 use crate::ik::numeric::{self, NumericOptions, insert_distinct};
 use crate::ik::set::sort_lexicographic;
@@ -209,6 +219,12 @@ pub enum Reduction {
     /// Articulated: interval subdivision + Krawczyk on `(θ1, θ2 + θ3)` for each offset class,
     /// and on the blow-up chart `(r, φ)` around the wrist singularity.
     Subdivision,
+    /// Articulated: every real root of one trigonometric polynomial in θ1
+    /// ([`crate::ik::articulated_poly`]), isolated with a certificate.
+    ThetaPolynomial {
+        /// Trigonometric degree of the polynomial.
+        degree: usize,
+    },
 }
 
 impl std::fmt::Display for Reduction {
@@ -218,6 +234,9 @@ impl std::fmt::Display for Reduction {
             Reduction::Explicit => f.write_str("explicit reduction"),
             Reduction::Polynomial { degree } => write!(f, "polynomial of degree {degree}"),
             Reduction::Subdivision => f.write_str("interval subdivision"),
+            Reduction::ThetaPolynomial { degree } => {
+                write!(f, "θ1 trigonometric polynomial of degree {degree}")
+            }
         }
     }
 }
@@ -252,6 +271,9 @@ pub struct CompleteSolve {
     pub capped: bool,
     /// Chart-1 boxes handed to the wrist-singularity chart (articulated only).
     pub excluded_by_n: usize,
+    /// Articulated: why the θ1 polynomial ([`crate::ik::articulated_poly`]) was not used and
+    /// the interval subdivision ran instead (`None` when it was used, or not tried).
+    pub polynomial_gave_up: Option<String>,
 }
 
 impl CompleteSolve {
@@ -2017,6 +2039,94 @@ fn articulated(
     Ok(out)
 }
 
+/// The articulated arm by the θ1 polynomial ([`crate::ik::articulated_poly`]): every
+/// certified root becomes one candidate, finished as the subdivision's are. `Ok(Err(reason))`
+/// when the polynomial path gives up (its own [`articulated_poly::GiveUp`], or a certified
+/// root that yields no FK-verified solution): the caller then runs the subdivision, so an
+/// answer from here is complete whenever it is returned.
+fn articulated_polynomial(
+    setup: &Setup<'_>,
+    stats: &mut CompleteSolve,
+) -> Result<Result<(), String>, IkError> {
+    let ArmLengths::Articulated { l1, l2, l3 } = setup.structure.arm.lengths else {
+        return Err(IkError::Unsupported(
+            "articulated arm without lengths".into(),
+        ));
+    };
+    let lengths = articulated_poly::ArticulatedLengths {
+        l1,
+        l2,
+        l3,
+        l: setup.l,
+    };
+    let p = [setup.p.x, setup.p.y, setup.p.z];
+    let y = [setup.y.x, setup.y.y, setup.y.z];
+    let mut roots = [articulated_poly::ArmRoot {
+        x: [0.0; 3],
+        sigma: 0.0,
+    }; articulated_poly::MAX_ROOTS];
+    let n = match articulated_poly::roots(&p, &y, &lengths, &mut roots) {
+        Ok(n) => n,
+        Err(why) => return Ok(Err(why.to_string())),
+    };
+    stats.reduction = Reduction::ThetaPolynomial {
+        degree: articulated_poly::H_DEGREE,
+    };
+    stats.reduced_roots = n;
+    stats.certified_roots = n;
+    for r in &roots[..n] {
+        // Polish (θ1, ψ) on chart 1's reduced system (the root of H is only as accurate as
+        // H's conditioning allows); keep the closed-form recovery if Newton does not settle.
+        let art = Art {
+            p,
+            y,
+            sl: r.sigma * setup.l,
+            l1,
+            l2,
+            l3,
+            n_min: 0.0,
+            skip: 0,
+        };
+        let mut x = r.x;
+        if let Some(v) = art.newton(Vector2::new(r.x[0], r.x[1] + r.x[2])) {
+            let (t1, psi) = (v.x, v.y);
+            let (s1, c1) = t1.sin_cos();
+            let (sp, cp) = psi.sin_cos();
+            let z = Vector3::new(c1 * cp, s1 * cp, sp);
+            let nz = (z + setup.y).norm();
+            let w = setup.p - (z + setup.y) * (r.sigma * setup.l / nz);
+            let reach = c1 * w.x + s1 * w.y - l1;
+            let t2 = (w.z - l3 * sp).atan2(reach - l3 * cp);
+            if nz > 0.0 && t2.is_finite() {
+                x = [t1, t2, psi - t2];
+            }
+        }
+        let before = stats.solutions.len() + stats.singular_continua.len();
+        finish(setup, &[Candidate::isolated(x)], stats)?;
+        if stats.solutions.len() + stats.singular_continua.len() == before {
+            return Ok(Err(format!(
+                "the certified root θ1 = {:.12} of the θ1 polynomial gave no new FK-verified solution",
+                r.x[0]
+            )));
+        }
+    }
+    // Near the wrist singularity τ = c5 c6 = 0 (θ6 = ±90° is a continuum in θ5) the
+    // subdivision's second chart classifies solutions and continua; this path does not.
+    let WristStructure::Duj { joints, .. } = setup.structure.wrist else {
+        return Ok(Err("no DUJ wrist".into()));
+    };
+    let near_tau0 = stats
+        .solutions
+        .iter()
+        .any(|s| (s.joints[joints[1]].cos() * s.joints[joints[2]].cos()).abs() < 1e-6);
+    if near_tau0 || stats.singular_skipped > 0 || !stats.singular_continua.is_empty() {
+        return Ok(Err(
+            "a solution at (or within 1e-6 of) the wrist singularity c5 c6 = 0".into(),
+        ));
+    }
+    Ok(Ok(()))
+}
+
 // ---------------------------------------------------------------------------------------
 // Public API.
 // ---------------------------------------------------------------------------------------
@@ -2055,7 +2165,7 @@ impl CompleteSolver<'_> {
         target: &Matrix4<f64>,
         known: [bool; 4],
     ) -> Result<CompleteSolve, IkError> {
-        self.solve_domain(&ValidPose::new(target)?, known, true)
+        self.solve_domain(&ValidPose::new(target)?, known, true, true)
     }
 
     /// [`CompleteSolver::solve_except`] for a pose checked once at the boundary.
@@ -2064,7 +2174,7 @@ impl CompleteSolver<'_> {
         valid: &ValidPose,
         known: [bool; 4],
     ) -> Result<CompleteSolve, IkError> {
-        self.solve_domain(valid, known, true)
+        self.solve_domain(valid, known, true, true)
     }
 
     /// [`CompleteSolver::solve`] over the whole articulated search domain (every θ1 arc
@@ -2072,7 +2182,59 @@ impl CompleteSolver<'_> {
     /// reachable elbows ([`CompleteSolver::solve`] uses them). Slower; kept as an independent
     /// check of the restricted domain.
     pub fn solve_full_domain(&self, target: &Matrix4<f64>) -> Result<CompleteSolve, IkError> {
-        self.solve_domain(&ValidPose::new(target)?, [false; 4], false)
+        self.solve_domain(&ValidPose::new(target)?, [false; 4], false, false)
+    }
+
+    /// The articulated θ1-polynomial path alone ([`crate::ik::articulated_poly`]): `Ok(Ok(_))`
+    /// with a certified complete answer ([`Reduction::ThetaPolynomial`]), `Ok(Err(reason))`
+    /// when it gives up (then use [`CompleteSolver::solve`], which runs the subdivision), or
+    /// `Ok(Err(_))` for the other arms. Errors: a bad pose.
+    pub fn solve_polynomial(
+        &self,
+        target: &Matrix4<f64>,
+    ) -> Result<Result<CompleteSolve, String>, IkError> {
+        self.solve_polynomial_valid(&ValidPose::new(target)?)
+    }
+
+    /// [`CompleteSolver::solve_polynomial`] for a pose checked once at the boundary.
+    pub(crate) fn solve_polynomial_valid(
+        &self,
+        valid: &ValidPose,
+    ) -> Result<Result<CompleteSolve, String>, IkError> {
+        let target = &valid.matrix();
+        if self.l == 0.0 || self.structure.arm.solver != ArmSolver::Articulated {
+            return Ok(Err("not an articulated arm with an offset DUJ wrist".into()));
+        }
+        let setup = self.setup(target);
+        let mut stats = CompleteSolve {
+            solutions: Vec::new(),
+            reduction: Reduction::Subdivision,
+            certified: true,
+            reduced_roots: 0,
+            certified_roots: 0,
+            unresolved_boxes: 0,
+            boxes: 0,
+            singular_skipped: 0,
+            singular_continua: Vec::new(),
+            capped: false,
+            excluded_by_n: 0,
+            polynomial_gave_up: None,
+        };
+        Ok(match articulated_polynomial(&setup, &mut stats)? {
+            Ok(()) => {
+                sort_lexicographic(&mut stats.solutions);
+                Ok(stats)
+            }
+            Err(reason) => Err(reason),
+        })
+    }
+
+    /// Today's articulated method alone: [`CompleteSolver::solve`] with the interval
+    /// subdivision (restricted domain) and never the θ1 polynomial. Kept as an independent
+    /// reference for the polynomial path (the tests compare the two); the other arms as
+    /// [`CompleteSolver::solve`].
+    pub fn solve_subdivision(&self, target: &Matrix4<f64>) -> Result<CompleteSolve, IkError> {
+        self.solve_domain(&ValidPose::new(target)?, [false; 4], true, false)
     }
 
     fn solve_domain(
@@ -2080,6 +2242,7 @@ impl CompleteSolver<'_> {
         valid: &ValidPose,
         known: [bool; 4],
         restrict: bool,
+        polynomial_first: bool,
     ) -> Result<CompleteSolve, IkError> {
         let target = &valid.matrix();
         let skip = known
@@ -2100,6 +2263,7 @@ impl CompleteSolver<'_> {
             singular_continua: Vec::new(),
             capped: false,
             excluded_by_n: 0,
+            polynomial_gave_up: None,
         };
         if setup.l == 0.0 {
             // Decoupled: the closed form is complete (every arm branch × every wrist solution).
@@ -2125,6 +2289,16 @@ impl CompleteSolver<'_> {
                 c
             }
             ArmSolver::Articulated => {
+                if polynomial_first {
+                    let mut poly = stats.clone();
+                    match articulated_polynomial(&setup, &mut poly)? {
+                        Ok(()) => {
+                            sort_lexicographic(&mut poly.solutions);
+                            return Ok(poly);
+                        }
+                        Err(reason) => stats.polynomial_gave_up = Some(reason),
+                    }
+                }
                 stats.reduction = Reduction::Subdivision;
                 articulated(&setup, &mut stats, skip, restrict)?
             }

@@ -6,8 +6,7 @@
 //! - [`GeometricPlanFamily`]: the closed form found from the DH table
 //!   ([`geometric_plan::solve`], whose own solvers sit behind
 //!   [`crate::ik::geometric::FamilySolver`]);
-//! - [`CartesianDujFamily`], [`Cylindrical2DujFamily`], [`DecoupledFamily`],
-//!   [`DujWristAloneFamily`]: the paper's closed forms ([`closed_form`]);
+//! - [`PaperClosedForm`]: the paper's closed forms ([`closed_form`]);
 //! - [`OffsetDujFamily`]: the offset DUJ wrist, certified path first (the prepared solver:
 //!   fast-path certificate, prepared iteration, complete solver), else the paper's iterative
 //!   method with the numeric fallback;
@@ -140,67 +139,32 @@ impl IkFamily for GeometricPlanFamily {
     }
 }
 
+/// One of the paper's closed forms ([`closed_form`]), complete wherever it answers: Eq. 8
+/// ([`CARTESIAN_DUJ`]), Eqs. 9–10 ([`CYLINDRICAL2_DUJ`]), a regional arm with a decoupled wrist
+/// ([`DECOUPLED`]), the DUJ wrist alone ([`DUJ_WRIST_ALONE`]).
+pub(crate) struct PaperClosedForm(
+    fn(&dyn Kinematics, &ValidPose) -> Result<Vec<Solution>, IkError>,
+);
+
 /// Eq. 8 ([`closed_form::cartesian_duj`]).
-pub(crate) struct CartesianDujFamily;
-
-impl IkFamily for CartesianDujFamily {
-    fn solve(
-        &self,
-        robot: &dyn Kinematics,
-        pose: &ValidPose,
-        _opts: &SolveOptions,
-    ) -> Result<FamilyAnswer, IkError> {
-        Ok(FamilyAnswer::closed_form(closed_form::cartesian_duj_valid(
-            robot, pose,
-        )?))
-    }
-}
-
+pub(crate) const CARTESIAN_DUJ: PaperClosedForm = PaperClosedForm(closed_form::cartesian_duj_valid);
 /// Eqs. 9–10 ([`closed_form::cylindrical2_duj`]).
-pub(crate) struct Cylindrical2DujFamily;
-
-impl IkFamily for Cylindrical2DujFamily {
-    fn solve(
-        &self,
-        robot: &dyn Kinematics,
-        pose: &ValidPose,
-        _opts: &SolveOptions,
-    ) -> Result<FamilyAnswer, IkError> {
-        Ok(FamilyAnswer::closed_form(
-            closed_form::cylindrical2_duj_valid(robot, pose)?,
-        ))
-    }
-}
-
+pub(crate) const CYLINDRICAL2_DUJ: PaperClosedForm =
+    PaperClosedForm(closed_form::cylindrical2_duj_valid);
 /// Regional arm + decoupled wrist ([`closed_form::decoupled`]).
-pub(crate) struct DecoupledFamily;
-
-impl IkFamily for DecoupledFamily {
-    fn solve(
-        &self,
-        robot: &dyn Kinematics,
-        pose: &ValidPose,
-        _opts: &SolveOptions,
-    ) -> Result<FamilyAnswer, IkError> {
-        Ok(FamilyAnswer::closed_form(closed_form::decoupled_valid(
-            robot, pose,
-        )?))
-    }
-}
-
+pub(crate) const DECOUPLED: PaperClosedForm = PaperClosedForm(closed_form::decoupled_valid);
 /// The DUJ wrist alone ([`closed_form::duj_wrist_alone`]).
-pub(crate) struct DujWristAloneFamily;
+pub(crate) const DUJ_WRIST_ALONE: PaperClosedForm =
+    PaperClosedForm(closed_form::duj_wrist_alone_valid);
 
-impl IkFamily for DujWristAloneFamily {
+impl IkFamily for PaperClosedForm {
     fn solve(
         &self,
         robot: &dyn Kinematics,
         pose: &ValidPose,
         _opts: &SolveOptions,
     ) -> Result<FamilyAnswer, IkError> {
-        Ok(FamilyAnswer::closed_form(
-            closed_form::duj_wrist_alone_valid(robot, pose)?,
-        ))
+        Ok(FamilyAnswer::closed_form((self.0)(robot, pose)?))
     }
 }
 

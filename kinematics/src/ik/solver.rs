@@ -26,9 +26,9 @@
 //! - otherwise → many-start numeric search ([`numeric::many_start`]), run unconstrained
 //!   (limits are flagged afterwards, [`limits`]).
 //!
-//! Each strategy's method sits behind one small trait (`family::IkFamily`, one implementor
-//! per family); the driver checks the pose once ([`ValidPose`]), selects the family from
-//! the strategy and hands it the checked pose.
+//! Each strategy's method sits behind one small trait (`family::IkFamily`; the paper's four
+//! closed forms share one implementor, `family::PaperClosedForm`); the driver checks the pose
+//! once ([`ValidPose`]), selects the family from the strategy and hands it the checked pose.
 //!
 //! Limits never remove a solution ([`limits`]): every solution carries `within_limits`, and a
 //! joint whose limits span more than a turn contributes every representative inside them
@@ -47,8 +47,8 @@ use nalgebra::Matrix4;
 use crate::ik::arm::ArmGeometry;
 use crate::ik::closed_form;
 use crate::ik::family::{
-    CartesianDujFamily, Cylindrical2DujFamily, DecoupledFamily, DujWristAloneFamily,
-    General6rFamily, GeometricPlanFamily, IkFamily, NumericFamily, OffsetDujFamily, numeric_accept,
+    CARTESIAN_DUJ, CYLINDRICAL2_DUJ, DECOUPLED, DUJ_WRIST_ALONE, General6rFamily,
+    GeometricPlanFamily, IkFamily, NumericFamily, OffsetDujFamily, numeric_accept,
 };
 use crate::ik::iterative::{self, BranchTrace, IterativeOptions};
 use crate::ik::limits;
@@ -236,11 +236,11 @@ fn solve_modulo_turns_valid(
 fn family(strategy: Strategy) -> &'static dyn IkFamily {
     match strategy {
         Strategy::Geometric(_) => &GeometricPlanFamily,
-        Strategy::WholeClosedForm(WholeSolver::CartesianDuj) => &CartesianDujFamily,
-        Strategy::WholeClosedForm(WholeSolver::Cylindrical2Duj) => &Cylindrical2DujFamily,
-        Strategy::Decoupled => &DecoupledFamily,
+        Strategy::WholeClosedForm(WholeSolver::CartesianDuj) => &CARTESIAN_DUJ,
+        Strategy::WholeClosedForm(WholeSolver::Cylindrical2Duj) => &CYLINDRICAL2_DUJ,
+        Strategy::Decoupled => &DECOUPLED,
         Strategy::Iterative => &OffsetDujFamily,
-        Strategy::DujWristAlone => &DujWristAloneFamily,
+        Strategy::DujWristAlone => &DUJ_WRIST_ALONE,
         Strategy::General6r => &General6rFamily,
         Strategy::Numeric => &NumericFamily,
     }

@@ -277,6 +277,24 @@ pub struct CompleteSolve {
 }
 
 impl CompleteSolve {
+    /// No solution yet, certified until a check fails, every counter zero.
+    fn empty(reduction: Reduction) -> Self {
+        CompleteSolve {
+            solutions: Vec::new(),
+            reduction,
+            certified: true,
+            reduced_roots: 0,
+            certified_roots: 0,
+            unresolved_boxes: 0,
+            boxes: 0,
+            singular_skipped: 0,
+            singular_continua: Vec::new(),
+            capped: false,
+            excluded_by_n: 0,
+            polynomial_gave_up: None,
+        }
+    }
+
     /// Whether [`CompleteSolve::solutions`] is certified to hold every real isolated
     /// solution ([`CompleteSolve::certified`]), and why not.
     pub fn completeness(&self) -> Completeness {
@@ -2206,20 +2224,7 @@ impl CompleteSolver<'_> {
             return Ok(Err("not an articulated arm with an offset DUJ wrist".into()));
         }
         let setup = self.setup(target);
-        let mut stats = CompleteSolve {
-            solutions: Vec::new(),
-            reduction: Reduction::Subdivision,
-            certified: true,
-            reduced_roots: 0,
-            certified_roots: 0,
-            unresolved_boxes: 0,
-            boxes: 0,
-            singular_skipped: 0,
-            singular_continua: Vec::new(),
-            capped: false,
-            excluded_by_n: 0,
-            polynomial_gave_up: None,
-        };
+        let mut stats = CompleteSolve::empty(Reduction::Subdivision);
         Ok(match articulated_polynomial(&setup, &mut stats)? {
             Ok(()) => {
                 sort_lexicographic(&mut stats.solutions);
@@ -2251,23 +2256,10 @@ impl CompleteSolver<'_> {
             .fold(0u8, |m, (b, &k)| if k { m | (1 << b) } else { m });
         let robot = self.robot;
         let setup = self.setup(target);
-        let mut stats = CompleteSolve {
-            solutions: Vec::new(),
-            reduction: Reduction::Decoupled,
-            certified: true,
-            reduced_roots: 0,
-            certified_roots: 0,
-            unresolved_boxes: 0,
-            boxes: 0,
-            singular_skipped: 0,
-            singular_continua: Vec::new(),
-            capped: false,
-            excluded_by_n: 0,
-            polynomial_gave_up: None,
-        };
+        let mut stats = CompleteSolve::empty(Reduction::Decoupled);
         if setup.l == 0.0 {
             // Decoupled: the closed form is complete (every arm branch × every wrist solution).
-            match closed_form::decoupled(robot, target) {
+            match closed_form::decoupled_valid(robot, valid) {
                 Ok(mut v) => {
                     stats.reduced_roots = v.len();
                     sort_lexicographic(&mut v);

@@ -61,12 +61,15 @@
 //! two arcs of half-width `asin(L/ρ)` around the azimuth of `P` and its opposite
 //! (`ρ = |P_h|`; the whole circle when `ρ ≤ L`), widened by a relative 1e-6.
 //!
-//! *Values.* `H`, `H'`, `H''` at a point come from the scalar formulas above evaluated on
-//! second-order jets in θ1 ([`local`]) with a rigorous running error bound per component
-//! (standard model `fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`, second-order terms kept;
-//! `sin_cos` within 2u). This matters: on the arcs `F` is of order `L⁴` while its Fourier
-//! coefficients are of order `ρ⁴`, so any evaluation through the global coefficients loses
-//! about 8 digits and cannot separate the close roots the narrow arcs hold.
+//! *Values.* At a point, `H` and its derivatives of orders 1..=5 come first from the
+//! coefficients ([`HPoly::from_coefficients`], with pose-constant error bounds), which is
+//! cheap; where that leaves an arc undecided, `H` and `H'` are replaced by the scalar
+//! formulas above evaluated on first-order jets in θ1 ([`sharpen`]) with a rigorous running
+//! error bound per component (standard model `fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`,
+//! second-order terms kept; `sin_cos` within 2u). This matters: on the arcs `F` is of order
+//! `L⁴` while its Fourier coefficients are of order `ρ⁴`, so any evaluation through the global
+//! coefficients loses about 8 digits and cannot separate the close roots the narrow arcs hold.
+//! Both bounds are rigorous, and the smaller is kept.
 //!
 //! *Taylor bound.* The third derivative is bounded globally by `M3 = Σ k³ (|c_k| + |s_k| +
 //! err_k)` from the coefficients of `H` (products on fixed arrays, exact division by `C` twice
@@ -78,10 +81,13 @@
 //! *Isolation.* Each arc is cut into `ARC_GRID` pieces (the whole circle into `GRID`). A
 //! piece of half-width `r` whose end expansions keep `|H|` above its error bound (same sign at
 //! both ends) holds no root; one whose end expansions keep `H'` away from 0 with one sign is
-//! strictly monotone. Other pieces are bisected. A maximal run of consecutive monotone pieces
+//! strictly monotone, and so is one whose end expansions keep `H''` of one sign while `H'`
+//! has the same certain sign at both ends (`H'` is then monotone between two values of one
+//! sign). Other pieces are bisected. A maximal run of consecutive monotone pieces
 //! with one sign of `H'` holds at most one root, and exactly one if the signs of `H` at its
 //! ends — which must be certain, i.e. beyond the error bound — differ; the root is then
-//! refined by safeguarded Newton inside the run. A piece narrower than [`MIN_ARC`] still
+//! refined by safeguarded Newton inside the run, from the tightest bracket the certain
+//! signs at the run's interior arc ends give. A piece narrower than [`MIN_ARC`] still
 //! undecided or a run end with an uncertain sign (a near-double root, e.g. two solutions
 //! merging at a workspace boundary), a root with `|C|` or `|Dt|` too small to recover from
 //! (the `τ = c5 c6 = 0` family at `C = 0`, where `k = A/C` is ∞), a degenerate `H` (`ŷ`
@@ -303,9 +309,12 @@ struct HPoly {
     s: [f64; H_DEGREE + 1],
     /// Error bound of coefficient `k` (of `|Δc_k| + |Δs_k|`).
     err: [f64; H_DEGREE + 1],
-    /// `Σ k^j (|c_k| + |s_k| + err_k)` for `j = 0..=3`.
     /// `Σ k^j (|c_k| + |s_k| + err_k)`, `j = 0..=6` (bounds on `|H^(j)|` everywhere).
     norms: [f64; 7],
+    /// Error bounds of `H^(j)`, `j = 0..=5`, evaluated from the coefficients
+    /// ([`HPoly::from_coefficients`]): the coefficients' own errors plus the evaluation's,
+    /// the same at every θ.
+    e_coef: [f64; 6],
 }
 
 /// Value and first two derivatives of `H` at `θ`, and bounds on their errors.
@@ -315,42 +324,51 @@ struct Eval {
     d: [f64; 6],
     /// Error bounds of `d`.
     e: [f64; 6],
+    /// Whether `H` and `H'` come from the local evaluation ([`sharpen`]).
+    sharp: bool,
+    /// `sin θ`, `cos θ` (for [`sharpen`]).
+    sc: (f64, f64),
 }
 
 impl HPoly {
-    /// Derivatives of orders 2..=5 of `H` at `θ` from the coefficients (slots 2..=5), with
-    /// error bounds: the coefficients' own plus the evaluation's. (Value and first derivative
-    /// come from [`local`], far more accurately.)
-    fn high(&self, theta: f64) -> ([f64; 6], [f64; 6]) {
-        let (s1, c1) = theta.sin_cos();
+    /// `H` and its derivatives of orders 1..=5 at the angle whose sine and cosine are `s1`,
+    /// `c1`, from the coefficients, with the pose-constant error bounds [`HPoly::e_coef`].
+    /// Cheap, but on the arcs only a few digits of `H` and `H'` survive (see the module
+    /// docs); [`sharpen`] replaces them by the local evaluation where that matters.
+    fn from_coefficients(&self, s1: f64, c1: f64) -> Eval {
         let (mut ck, mut sk) = (1.0, 0.0);
         let mut d = [0.0; 6];
-        let mut e = [0.0; 6];
+        d[0] = self.c[0];
         for k in 1..=H_DEGREE {
             (ck, sk) = (ck * c1 - sk * s1, ck * s1 + sk * c1);
             let kf = k as f64;
             let (c, s) = (self.c[k], self.s[k]);
-            let mut w = kf * kf;
-            for (j, dj) in d.iter_mut().enumerate().skip(2) {
-                // d^j/dθ^j (c cos kθ + s sin kθ) = k^j (c cos(kθ + jπ/2) + s sin(kθ + jπ/2)).
-                let t = match j % 4 {
-                    0 => c * ck + s * sk,
-                    1 => -c * sk + s * ck,
-                    2 => -c * ck - s * sk,
-                    _ => c * sk - s * ck,
+            // d^j/dθ^j (c cos kθ + s sin kθ) = k^j (c cos(kθ + jπ/2) + s sin(kθ + jπ/2)).
+            let even = c * ck + s * sk;
+            let odd = s * ck - c * sk;
+            let mut w = 1.0;
+            for (j, dj) in d.iter_mut().enumerate() {
+                *dj += w * match j % 4 {
+                    0 => even,
+                    1 => odd,
+                    2 => -even,
+                    _ => -odd,
                 };
-                *dj += w * t;
-                e[j] += w * (self.err[k] + 1e-14 * (c.abs() + s.abs()));
                 w *= kf;
             }
         }
-        (d, e)
+        Eval {
+            d,
+            e: self.e_coef,
+            sharp: false,
+            sc: (s1, c1),
+        }
     }
 }
 
 #[cfg(test)]
 impl HPoly {
-    /// `H(θ)` from the coefficients (tests only: the solver evaluates [`local`]).
+    /// `H(θ)` from the coefficients, one harmonic at a time (tests only: an independent check of [`HPoly::from_coefficients`]'s recurrence).
     fn value(&self, theta: f64) -> f64 {
         (0..=H_DEGREE)
             .map(|k| {
@@ -437,12 +455,42 @@ impl J {
     }
 }
 
-/// `H = F/C²` and its derivatives up to order 5 at `θ`: value and first derivative from the
-/// scalar formulas of the module docs on jets (error bounds relative to the *local* size of
-/// the terms, which on the arcs `|A| ≤ L` is far below the coefficients' scale), orders 2..=5
-/// from the coefficients ([`HPoly::high`]).
-fn local(h: &HPoly, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta: f64) -> Eval {
+/// `H = F/C²` and its derivatives up to order 5 at `θ`, all from the coefficients
+/// ([`HPoly::from_coefficients`]).
+fn coarse(h: &HPoly, theta: f64) -> Eval {
     let (s, c) = theta.sin_cos();
+    h.from_coefficients(s, c)
+}
+
+/// `e` (an evaluation at `θ`) with `H` and `H'` from the scalar formulas of the module docs
+/// on jets: error bounds relative to the *local* size of the terms, which on the arcs
+/// `|A| ≤ L` is far below the coefficients' scale. Where `C ≈ 0` makes the local bounds
+/// useless, the coefficients' are kept (both are rigorous; the smaller is taken).
+fn sharpen(e: &mut Eval, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) {
+    if e.sharp {
+        return;
+    }
+    e.sharp = true;
+    let (s, c) = e.sc;
+    if let Some((v, ev)) = value_slope(p, y, k, s, c) {
+        for j in 0..2 {
+            if ev[j] < e.e[j] {
+                e.d[j] = v[j];
+                e.e[j] = ev[j];
+            }
+        }
+    }
+}
+
+/// `H` and `H'` at the angle whose sine and cosine are `s`, `c`, from the scalar formulas on
+/// jets, with their error bounds; `None` where `C²` is not above its own error bound.
+fn value_slope(
+    p: &[f64; 3],
+    y: &[f64; 3],
+    k: &ArticulatedLengths,
+    s: f64,
+    c: f64,
+) -> Option<([f64; 2], [f64; 2])> {
     let cj = [c, -s];
     let sj = [s, c];
     let (l, l2, l3) = (k.l, k.l2, k.l3);
@@ -475,20 +523,8 @@ fn local(h: &HPoly, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta: f
     let e0 = 2.0 * (ef[0] + h0.abs() * eg[0]) / g[0] + 4.0 * U * h0.abs();
     let e1 = 2.0 * (ef[1] + e0 * g[1].abs() + h0.abs() * eg[1] + h1.abs() * eg[0]) / g[0]
         + 6.0 * U * h1.abs();
-    let (mut d, mut e) = h.high(theta);
-    d[0] = h0;
-    d[1] = h1;
-    e[0] = e0;
-    e[1] = e1;
-    if d.iter().chain(e.iter()).all(|x| x.is_finite()) && g[0] > eg[0] {
-        Eval { d, e }
-    } else {
-        // C ≈ 0: nothing is known here.
-        Eval {
-            d: [0.0; 6],
-            e: [f64::INFINITY; 6],
-        }
-    }
+    let (v, ev) = ([h0, h1], [e0, e1]);
+    (v.iter().chain(ev.iter()).all(|x| x.is_finite()) && g[0] > eg[0]).then_some((v, ev))
 }
 
 /// The scalar quantities of the elimination at θ1 (see the module docs).
@@ -585,6 +621,7 @@ fn build(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) -> Option<HPoly> {
         s: [0.0; H_DEGREE + 1],
         err: [0.0; H_DEGREE + 1],
         norms: [0.0; 7],
+        e_coef: [0.0; 6],
     };
     for kk in 0..=n - 2 {
         let (c, s_, e) = if kk == 0 {
@@ -609,6 +646,13 @@ fn build(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) -> Option<HPoly> {
         let mut w = m;
         for j in 0..7 {
             h.norms[j] += w;
+            w *= kf;
+        }
+        // The evaluation's own rounding (the harmonics by rotation, the sums): well within
+        // 1e-14 of the terms' size for degree 6.
+        let mut w = h.err[kk] + 1e-14 * (h.c[kk].abs() + h.s[kk].abs());
+        for j in 0..6 {
+            h.e_coef[j] += w;
             w *= kf;
         }
     }
@@ -716,6 +760,17 @@ fn classify(h: &HPoly, lo: &Eval, hi: &Eval, half: f64) -> Option<Kind> {
     if lower(lo, 1) > 0.0 && lower(hi, 1) > 0.0 && (lo.d[1] > 0.0) == (hi.d[1] > 0.0) {
         return Some(Kind::Monotone(lo.d[1] > 0.0));
     }
+    // H'' of one sign on the whole arc makes H' strictly monotone, so H' keeps the sign it
+    // certainly has at both ends: H is strictly monotone.
+    let slope_sign = |e: &Eval| (e.d[1].abs() > e.e[1]).then_some(e.d[1] > 0.0);
+    if let (Some(a), Some(b)) = (slope_sign(lo), slope_sign(hi))
+        && a == b
+        && lower(lo, 2) > 0.0
+        && lower(hi, 2) > 0.0
+        && (lo.d[2] > 0.0) == (hi.d[2] > 0.0)
+    {
+        return Some(Kind::Monotone(a));
+    }
     None
 }
 
@@ -730,23 +785,33 @@ struct Arc {
 /// Most classified arcs per pose before [`roots`] gives up.
 const MAX_ARCS: usize = 512;
 
-/// The root of `H` in `[lo, hi]` where `H` is strictly monotone with a sign change:
-/// safeguarded Newton to the last bits.
+/// Deepest bisection stack of [`roots`] before it gives up.
+const STACK: usize = 64;
+
+/// The root of `H` in `[lo, hi]` where `H` is strictly monotone with a sign change (`flo`,
+/// `fhi`: the computed values at the ends, of certain and opposite signs): safeguarded
+/// Newton on the local evaluation from the secant point. A value beyond its rounding bound
+/// has a certain sign, so the bracket stays valid throughout.
 fn refine(
-    h: &HPoly,
     p: &[f64; 3],
     y: &[f64; 3],
     k: &ArticulatedLengths,
-    mut lo: f64,
-    mut hi: f64,
-    flo: f64,
+    (mut lo, flo): (f64, f64),
+    (mut hi, fhi): (f64, f64),
 ) -> f64 {
     let pos_lo = flo > 0.0;
-    let mut x = 0.5 * (lo + hi);
-    for _ in 0..40 {
-        let e = local(h, p, y, k, x);
-        let v = e.d[0];
-        if v == 0.0 {
+    let mut x = lo + (hi - lo) * (flo / (flo - fhi));
+    if !(x > lo && x < hi) {
+        x = 0.5 * (lo + hi);
+    }
+    for _ in 0..60 {
+        let (s, c) = x.sin_cos();
+        let Some(([v, slope], [ev, _])) = value_slope(p, y, k, s, c) else {
+            return x;
+        };
+        // Within its rounding bound the value says nothing more: the root is as good as H's
+        // conditioning allows (the caller polishes on the 2-D system).
+        if v.abs() <= ev {
             return x;
         }
         if (v > 0.0) == pos_lo {
@@ -754,7 +819,7 @@ fn refine(
         } else {
             hi = x;
         }
-        let mut nx = x - v / e.d[1];
+        let mut nx = x - v / slope;
         if !(nx > lo && nx < hi) {
             nx = 0.5 * (lo + hi);
         }
@@ -766,6 +831,41 @@ fn refine(
         x = nx;
     }
     x
+}
+
+/// An open run of consecutive monotone arcs with one sign of `H'` during the sweep of
+/// [`roots`]: the sign of `H` where it starts (certain), the slope's sign, and the tightest
+/// bracket of its possible root known so far — the last arc end where `H` certainly has the
+/// start's sign and the first where it certainly has the other (by monotonicity, a root
+/// lies between).
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    positive: bool,
+    up: bool,
+    lo: (f64, f64),
+    hi: Option<(f64, f64)>,
+}
+
+impl Run {
+    fn start(at: f64, v: f64, up: bool) -> Run {
+        Run {
+            positive: v > 0.0,
+            up,
+            lo: (at, v),
+            hi: None,
+        }
+    }
+    /// Narrows the bracket by an interior arc end with value `v` and error bound `e`.
+    fn narrow(&mut self, at: f64, (v, e): (f64, f64)) {
+        if v.abs() <= e || self.hi.is_some() {
+            return;
+        }
+        if (v > 0.0) == self.positive {
+            self.lo = (at, v);
+        } else {
+            self.hi = Some((at, v));
+        }
+    }
 }
 
 /// One certified root of the reduced articulated system: reference arm variables
@@ -808,102 +908,113 @@ pub fn roots(
         segments[0] = (-PI + GRID_PHASE, PI + GRID_PHASE, GRID);
         1
     };
-    let zero = Eval {
-        d: [0.0; 6],
-        e: [0.0; 6],
-    };
-    let blank = Arc {
-        lo: 0.0,
-        kind: Kind::Excluded,
-        v_lo: (0.0, 0.0),
-    };
     let certain = |v: (f64, f64)| v.0.abs() > v.1;
     let mut found = [0.0f64; MAX_ROOTS];
     let mut nroots = 0usize;
-    let mut arcs = [blank; MAX_ARCS];
-    let mut stack = [(0.0, 0.0, zero, zero); 64];
+    // Heap buffers, allocated once per pose: zero-filling the fixed-size arrays cost more.
+    let mut arcs: Vec<Arc> = Vec::with_capacity(64);
+    let mut stack: Vec<(f64, f64, Eval, Eval)> = Vec::with_capacity(STACK);
     for &(seg_lo, seg_hi, n_grid) in &segments[..n_segments] {
         // 1. Classify: every grid arc, bisected until excluded or monotone; depth first,
         // left half first, so `arcs` comes out in order.
-        let mut n_arcs = 0usize;
+        arcs.clear();
         let step = (seg_hi - seg_lo) / n_grid as f64;
-        let mut e_lo = local(&h, p, y, k, seg_lo);
+        let mut e_lo = coarse(&h, seg_lo);
         let e_end = e_lo;
+        let mut carry: Option<(f64, Eval)> = None;
         for j in 0..n_grid {
             let lo = seg_lo + step * j as f64;
             let hi = if j + 1 == n_grid { seg_hi } else { lo + step };
             let e_hi = if j + 1 == n_grid && n_segments == 1 {
                 e_end
             } else {
-                local(&h, p, y, k, hi)
+                coarse(&h, hi)
             };
-            stack[0] = (lo, hi, e_lo, e_hi);
-            e_lo = e_hi;
-            let mut top = 1usize;
-            while top > 0 {
-                top -= 1;
-                let (lo, hi, el, eh) = stack[top];
-                match classify(&h, &el, &eh, 0.5 * (hi - lo)) {
+            stack.push((lo, hi, e_lo, e_hi));
+            while let Some((lo, hi, mut el, mut eh)) = stack.pop() {
+                // Depth first, left first: this arc starts where the last classified one
+                // ended, whose evaluation there may have been sharpened since it was pushed.
+                if let Some(c) = carry
+                    && c.0 == lo
+                {
+                    el = c.1;
+                }
+                // The coefficients' values first; the local ones only where those leave the
+                // arc undecided (both bounds are rigorous, the local ones tighter on the arcs).
+                let mut kind = classify(&h, &el, &eh, 0.5 * (hi - lo));
+                if kind.is_none() && !(el.sharp && eh.sharp) {
+                    sharpen(&mut el, p, y, k);
+                    sharpen(&mut eh, p, y, k);
+                    kind = classify(&h, &el, &eh, 0.5 * (hi - lo));
+                }
+                match kind {
                     Some(kind) => {
-                        if n_arcs == MAX_ARCS {
+                        if arcs.len() == MAX_ARCS {
                             return Err(GiveUp::NearDoubleRoot);
                         }
-                        arcs[n_arcs] = Arc {
+                        // A run of monotone arcs must start at a certain sign of H.
+                        if matches!(kind, Kind::Monotone(_)) && !certain((el.d[0], el.e[0])) {
+                            sharpen(&mut el, p, y, k);
+                        }
+                        arcs.push(Arc {
                             lo,
                             kind,
                             v_lo: (el.d[0], el.e[0]),
-                        };
-                        n_arcs += 1;
+                        });
+                        carry = Some((hi, eh));
                     }
                     None => {
-                        if hi - lo < MIN_ARC || top + 2 > stack.len() {
+                        if hi - lo < MIN_ARC || stack.len() + 2 > STACK {
                             return Err(GiveUp::NearDoubleRoot);
                         }
                         let mid = 0.5 * (lo + hi);
-                        let em = local(&h, p, y, k, mid);
-                        stack[top] = (mid, hi, em, eh);
-                        stack[top + 1] = (lo, mid, el, em);
-                        top += 2;
+                        let em = coarse(&h, mid);
+                        stack.push((mid, hi, em, eh));
+                        stack.push((lo, mid, el, em));
                     }
                 }
             }
+            e_lo = carry.map_or(e_hi, |c| c.1);
         }
         // 2. Sweep: a maximal run of consecutive monotone arcs with one sign of H' holds at
         // most one root, exactly one if the (certain) signs of H at its ends differ. A run
         // ends at an excluded arc (whose end values are certain by the exclusion test), where
         // H' changes sign, or at the segment's end; the sign of H must be certain at those
         // points (else: a near-double root or a root at the segment's end, give up).
-        let mut run: Option<(f64, f64, bool)> = None;
-        let mut close = |run: (f64, f64, bool), end: f64, v_end: f64, n: &mut usize| {
-            if (run.1 > 0.0) != (v_end > 0.0) {
+        let mut run: Option<Run> = None;
+        let mut close = |run: Run, end: f64, v_end: f64, n: &mut usize| {
+            if run.positive != (v_end > 0.0) {
                 if *n >= MAX_ROOTS {
                     return Err(GiveUp::TooManyRoots);
                 }
-                found[*n] = refine(&h, p, y, k, run.0, end, run.1);
+                found[*n] = refine(p, y, k, run.lo, run.hi.unwrap_or((end, v_end)));
                 *n += 1;
             }
             Ok(())
         };
-        for arc in &arcs[..n_arcs] {
-            match (arc.kind, run) {
+        for arc in &arcs {
+            match (arc.kind, run.as_mut()) {
                 (Kind::Excluded, Some(r)) => {
-                    close(r, arc.lo, arc.v_lo.0, &mut nroots)?;
+                    close(*r, arc.lo, arc.v_lo.0, &mut nroots)?;
                     run = None;
                 }
                 (Kind::Excluded, None) => {}
-                (Kind::Monotone(up), Some(r)) if r.2 == up => {}
+                (Kind::Monotone(up), Some(r)) if r.up == up => r.narrow(arc.lo, arc.v_lo),
                 (Kind::Monotone(up), open) => {
                     if !certain(arc.v_lo) {
                         return Err(GiveUp::NearDoubleRoot);
                     }
                     if let Some(r) = open {
-                        close(r, arc.lo, arc.v_lo.0, &mut nroots)?;
+                        close(*r, arc.lo, arc.v_lo.0, &mut nroots)?;
                     }
-                    run = Some((arc.lo, arc.v_lo.0, up));
+                    run = Some(Run::start(arc.lo, arc.v_lo.0, up));
                 }
             }
         }
         if let Some(r) = run {
+            if !certain((e_lo.d[0], e_lo.e[0])) {
+                sharpen(&mut e_lo, p, y, k);
+            }
             let v_end = (e_lo.d[0], e_lo.e[0]);
             if !certain(v_end) {
                 return Err(GiveUp::NearDoubleRoot);
@@ -946,6 +1057,13 @@ pub fn roots(
 mod tests {
     use super::*;
 
+    /// The sharpest evaluation at `θ`: coefficients, then the local jets.
+    fn local(h: &HPoly, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta: f64) -> Eval {
+        let mut e = coarse(h, theta);
+        sharpen(&mut e, p, y, k);
+        e
+    }
+
     fn setup() -> ([f64; 3], [f64; 3], ArticulatedLengths) {
         let p = [0.7, -0.4, 0.9];
         let yv = [0.3f64, 0.5, -0.8];
@@ -977,6 +1095,25 @@ mod tests {
                 (f - hv * q.c_ * q.c_).abs() <= 1e-12 * scale,
                 "θ = {th}: F = {f}, C²·H = {}",
                 hv * q.c_ * q.c_
+            );
+            // The recurrence of `from_coefficients` against one harmonic at a time, value
+            // and slope, within the pose-constant bounds it claims.
+            let co = coarse(&h, th);
+            let slope: f64 = (1..=H_DEGREE)
+                .map(|kk| {
+                    let (s, c) = (kk as f64 * th).sin_cos();
+                    kk as f64 * (h.s[kk] * c - h.c[kk] * s)
+                })
+                .sum();
+            assert!(
+                (co.d[0] - hv).abs() <= co.e[0],
+                "θ = {th}: {} vs {hv}",
+                co.d[0]
+            );
+            assert!(
+                (co.d[1] - slope).abs() <= co.e[1],
+                "θ = {th}: {} vs {slope}",
+                co.d[1]
             );
             let e = local(&h, &p, &y, &k, th);
             assert!((e.d[0] - hv).abs() <= 1e-10 * scale, "θ = {th}");

@@ -568,10 +568,19 @@ pub fn insert_distinct(
     s: Solution,
     tol: f64,
 ) -> bool {
-    if let Some(existing) = set
-        .iter_mut()
-        .find(|x| joint_distance(robot, &x.joints, &s.joints) <= tol)
-    {
+    let joints = &robot.model().joints;
+    // `joint_distance(..) <= tol`, stopping at the first joint farther apart (distinct
+    // solutions usually differ in the first joint already).
+    let within = |a: &[f64], b: &[f64]| {
+        a.iter().zip(b).zip(joints).all(|((x, y), j)| {
+            let d = match j.kind {
+                JointKind::Revolute => wrap_angle(x - y).abs(),
+                JointKind::Prismatic => (x - y).abs(),
+            };
+            d <= tol
+        })
+    };
+    if let Some(existing) = set.iter_mut().find(|x| within(&x.joints, &s.joints)) {
         if s.position_error < existing.position_error {
             *existing = s;
         }

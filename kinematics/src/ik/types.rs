@@ -353,6 +353,10 @@ pub fn rotation_angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
 
 /// Wraps an angle to `[-π, π)`.
 pub fn wrap_angle(x: f64) -> f64 {
+    // Most angles are already in range: no division then (and the value is returned exactly).
+    if (-std::f64::consts::PI..std::f64::consts::PI).contains(&x) {
+        return x;
+    }
     let two_pi = std::f64::consts::TAU;
     let y = (x + std::f64::consts::PI).rem_euclid(two_pi) - std::f64::consts::PI;
     if y >= std::f64::consts::PI {

@@ -85,9 +85,11 @@
 //! has the same certain sign at both ends (`H'` is then monotone between two values of one
 //! sign). Other pieces are bisected. A maximal run of consecutive monotone pieces
 //! with one sign of `H'` holds at most one root, and exactly one if the signs of `H` at its
-//! ends — which must be certain, i.e. beyond the error bound — differ; the root is then
-//! refined by safeguarded Newton inside the run, from the tightest bracket the certain
-//! signs at the run's interior arc ends give. A piece narrower than [`MIN_ARC`] still
+//! ends — which must be certain, i.e. beyond the error bound — differ; its bracket is the
+//! tightest the certain signs at the run's interior arc ends give. The caller polishes the
+//! root on the 2-D reduced system from the bracket's secant point and keeps the result only
+//! if it stays in the bracket (then it is the bracket's one root); otherwise θ1 is first
+//! refined by safeguarded Newton on `H` inside the bracket ([`refine_root`]). A piece narrower than [`MIN_ARC`] still
 //! undecided or a run end with an uncertain sign (a near-double root, e.g. two solutions
 //! merging at a workspace boundary), a root with `|C|` or `|Dt|` too small to recover from
 //! (the `τ = c5 c6 = 0` family at `C = 0`, where `k = A/C` is ∞), a degenerate `H` (`ŷ`
@@ -872,10 +874,85 @@ impl Run {
 /// `[θ1, θ2, θ3]` (Table A.6, radians) and the offset class `σ = ±1`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ArmRoot {
-    /// `[θ1, θ2, θ3]` in the reference variables.
+    /// `[θ1, θ2, θ3]` in the reference variables, recovered in closed form at the θ1 of
+    /// [`ArmRoot::refined`]'s state (the bracket's secant point, or the refined root).
     pub x: [f64; 3],
     /// Offset class `σ = sign(c5 c6)`.
     pub sigma: f64,
+    /// The isolating bracket: `(θ1, H(θ1))` at its two ends (radians, not wrapped, low end
+    /// first). `H` has exactly one root in it, and certain, opposite signs at its ends.
+    pub bracket: [(f64, f64); 2],
+    /// Whether θ1 was refined by Newton on `H` ([`refine_root`]) or is the bracket's secant
+    /// point (for the caller to polish on the 2-D reduced system, checking that the result
+    /// stays in the bracket).
+    pub refined: bool,
+}
+
+impl ArmRoot {
+    /// A placeholder for output arrays.
+    pub const EMPTY: ArmRoot = ArmRoot {
+        x: [0.0; 3],
+        sigma: 0.0,
+        bracket: [(0.0, 0.0); 2],
+        refined: false,
+    };
+
+    /// Whether `theta1` (radians, any turn) lies in [`ArmRoot::bracket`].
+    pub fn in_bracket(&self, theta1: f64) -> bool {
+        let [(lo, _), (hi, _)] = self.bracket;
+        (theta1 - lo).rem_euclid(std::f64::consts::TAU) <= hi - lo
+    }
+}
+
+/// `r`'s θ1 refined by safeguarded Newton on `H` inside its bracket, and the arm recovered
+/// there in closed form. Errors: [`GiveUp::IllConditionedRoot`] at `C ≈ 0` or `Dt ≈ 0`.
+pub fn refine_root(
+    p: &[f64; 3],
+    y: &[f64; 3],
+    k: &ArticulatedLengths,
+    r: &ArmRoot,
+) -> Result<ArmRoot, GiveUp> {
+    let t1 = crate::ik::types::wrap_angle(refine(p, y, k, r.bracket[0], r.bracket[1]));
+    let mut out = recover(p, y, k, t1).ok_or(GiveUp::IllConditionedRoot)?;
+    out.bracket = r.bracket;
+    out.refined = true;
+    Ok(out)
+}
+
+/// Whether the arm's closed-form recovery from θ1 is well conditioned there (`C`, `Dt` and
+/// `A` away from 0: see [`MIN_C`], [`MIN_DT`]).
+pub fn conditioned(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta1: f64) -> bool {
+    let q = at_theta(p, y, k, theta1);
+    let yh = y[0].hypot(y[1]);
+    !(q.c_.abs() < MIN_C * yh || q.dt.abs() <= MIN_DT * q.dt_mag || q.a_ == 0.0)
+}
+
+/// The root of the reduced system at θ1 (a root of `H`) in closed form: ψ by Cramer's
+/// rule, `k = A/C`, then θ2 from the elbow; `None` where that is ill-conditioned.
+fn recover(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, t1: f64) -> Option<ArmRoot> {
+    if !conditioned(p, y, k, t1) {
+        return None;
+    }
+    let q = at_theta(p, y, k, t1);
+    let (cp, sp) = (q.xc / q.dt, q.xs / q.dt);
+    let psi = sp.atan2(cp);
+    let (sp, cp) = psi.sin_cos();
+    let kk = q.a_ / q.c_;
+    let (s1, c1) = t1.sin_cos();
+    let z = [c1 * cp, s1 * cp, sp];
+    let w = [
+        p[0] - kk * (z[0] + y[0]),
+        p[1] - kk * (z[1] + y[1]),
+        p[2] - kk * (z[2] + y[2]),
+    ];
+    let reach = c1 * w[0] + s1 * w[1] - k.l1;
+    let t2 = (w[2] - k.l3 * sp).atan2(reach - k.l3 * cp);
+    Some(ArmRoot {
+        x: [t1, t2, psi - t2],
+        sigma: kk.signum(),
+        bracket: [(t1, 0.0); 2],
+        refined: false,
+    })
 }
 
 /// Every root of the reduced articulated system for `{H}` origin `p` and y axis `y` (frame
@@ -909,7 +986,7 @@ pub fn roots(
         1
     };
     let certain = |v: (f64, f64)| v.0.abs() > v.1;
-    let mut found = [0.0f64; MAX_ROOTS];
+    let mut found = [[(0.0f64, 0.0f64); 2]; MAX_ROOTS];
     let mut nroots = 0usize;
     // Heap buffers, allocated once per pose: zero-filling the fixed-size arrays cost more.
     let mut arcs: Vec<Arc> = Vec::with_capacity(64);
@@ -987,7 +1064,7 @@ pub fn roots(
                 if *n >= MAX_ROOTS {
                     return Err(GiveUp::TooManyRoots);
                 }
-                found[*n] = refine(p, y, k, run.lo, run.hi.unwrap_or((end, v_end)));
+                found[*n] = [run.lo, run.hi.unwrap_or((end, v_end))];
                 *n += 1;
             }
             Ok(())
@@ -1022,32 +1099,25 @@ pub fn roots(
             close(r, seg_hi, v_end.0, &mut nroots)?;
         }
     }
-    let found = &mut found[..nroots];
-    for x in found.iter_mut() {
-        *x = crate::ik::types::wrap_angle(*x);
-    }
-    let yh = y[0].hypot(y[1]);
-    for (i, &t1) in found.iter().enumerate() {
-        let q = at_theta(p, y, k, t1);
-        if q.c_.abs() < MIN_C * yh || q.dt.abs() <= MIN_DT * q.dt_mag || q.a_ == 0.0 {
-            return Err(GiveUp::IllConditionedRoot);
+    // Each root at its bracket's secant point, for the caller to polish; refined here on H
+    // first where the closed-form recovery is ill-conditioned at that point.
+    for (o, &[(lo, flo), (hi, fhi)]) in out.iter_mut().zip(&found[..nroots]) {
+        let mut t = lo + (hi - lo) * (flo / (flo - fhi));
+        if !(t > lo && t < hi) {
+            t = 0.5 * (lo + hi);
         }
-        let (cp, sp) = (q.xc / q.dt, q.xs / q.dt);
-        let psi = sp.atan2(cp);
-        let (sp, cp) = psi.sin_cos();
-        let kk = q.a_ / q.c_;
-        let (s1, c1) = t1.sin_cos();
-        let z = [c1 * cp, s1 * cp, sp];
-        let w = [
-            p[0] - kk * (z[0] + y[0]),
-            p[1] - kk * (z[1] + y[1]),
-            p[2] - kk * (z[2] + y[2]),
-        ];
-        let reach = c1 * w[0] + s1 * w[1] - k.l1;
-        let t2 = (w[2] - k.l3 * sp).atan2(reach - k.l3 * cp);
-        out[i] = ArmRoot {
-            x: [t1, t2, psi - t2],
-            sigma: kk.signum(),
+        let bracket = [(lo, flo), (hi, fhi)];
+        *o = match recover(p, y, k, crate::ik::types::wrap_angle(t)) {
+            Some(r) => ArmRoot { bracket, ..r },
+            None => refine_root(
+                p,
+                y,
+                k,
+                &ArmRoot {
+                    bracket,
+                    ..ArmRoot::EMPTY
+                },
+            )?,
         };
     }
     Ok(nroots)
@@ -1151,13 +1221,14 @@ mod tests {
     #[test]
     fn roots_solve_the_reduced_system() {
         let (p, y, k) = setup();
-        let mut out = [ArmRoot {
-            x: [0.0; 3],
-            sigma: 0.0,
-        }; MAX_ROOTS];
+        let mut out = [ArmRoot::EMPTY; MAX_ROOTS];
         let n = roots(&p, &y, &k, &mut out).unwrap();
         assert!(n >= 2, "{n} roots");
         for r in &out[..n] {
+            // The secant point lies in its bracket; refined, it stays there.
+            assert!(r.in_bracket(r.x[0]), "{r:?}");
+            let r = &refine_root(&p, &y, &k, r).unwrap();
+            assert!(r.refined && r.in_bracket(r.x[0]), "{r:?}");
             let [t1, t2, t3] = r.x;
             let psi = t2 + t3;
             let (s1, c1) = t1.sin_cos();

@@ -2079,10 +2079,7 @@ fn articulated_polynomial(
     };
     let p = [setup.p.x, setup.p.y, setup.p.z];
     let y = [setup.y.x, setup.y.y, setup.y.z];
-    let mut roots = [articulated_poly::ArmRoot {
-        x: [0.0; 3],
-        sigma: 0.0,
-    }; articulated_poly::MAX_ROOTS];
+    let mut roots = [articulated_poly::ArmRoot::EMPTY; articulated_poly::MAX_ROOTS];
     let n = match articulated_poly::roots(&p, &y, &lengths, &mut roots) {
         Ok(n) => n,
         Err(why) => return Ok(Err(why.to_string())),
@@ -2092,9 +2089,17 @@ fn articulated_polynomial(
     };
     stats.reduced_roots = n;
     stats.certified_roots = n;
-    for r in &roots[..n] {
-        // Polish (θ1, ψ) on chart 1's reduced system (the root of H is only as accurate as
-        // H's conditioning allows); keep the closed-form recovery if Newton does not settle.
+    let closed_form = |t1: f64, psi: f64, sigma: f64| {
+        let (s1, c1) = t1.sin_cos();
+        let (sp, cp) = psi.sin_cos();
+        let z = Vector3::new(c1 * cp, s1 * cp, sp);
+        let nz = (z + setup.y).norm();
+        let w = setup.p - (z + setup.y) * (sigma * setup.l / nz);
+        let reach = c1 * w.x + s1 * w.y - l1;
+        let t2 = (w.z - l3 * sp).atan2(reach - l3 * cp);
+        (nz > 0.0 && t2.is_finite()).then_some([t1, t2, psi - t2])
+    };
+    let polish = |r: &articulated_poly::ArmRoot| {
         let art = Art {
             p,
             y,
@@ -2105,20 +2110,35 @@ fn articulated_polynomial(
             n_min: 0.0,
             skip: 0,
         };
-        let mut x = r.x;
-        if let Some(v) = art.newton(Vector2::new(r.x[0], r.x[1] + r.x[2])) {
-            let (t1, psi) = (v.x, v.y);
-            let (s1, c1) = t1.sin_cos();
-            let (sp, cp) = psi.sin_cos();
-            let z = Vector3::new(c1 * cp, s1 * cp, sp);
-            let nz = (z + setup.y).norm();
-            let w = setup.p - (z + setup.y) * (r.sigma * setup.l / nz);
-            let reach = c1 * w.x + s1 * w.y - l1;
-            let t2 = (w.z - l3 * sp).atan2(reach - l3 * cp);
-            if nz > 0.0 && t2.is_finite() {
-                x = [t1, t2, psi - t2];
+        art.newton(Vector2::new(r.x[0], r.x[1] + r.x[2]))
+            .and_then(|v| closed_form(v.x, v.y, r.sigma).map(|x| (v.x, x)))
+    };
+    for r in &roots[..n] {
+        // Polish (θ1, ψ) on chart 1's reduced system. From the bracket's secant point
+        // (`!r.refined`) the result counts only if it stays in the bracket (then it is the
+        // bracket's one root of H) where the recovery is well conditioned; otherwise θ1 is
+        // refined on H first, and the closed-form recovery kept if Newton does not settle.
+        let quick = if r.refined {
+            None
+        } else {
+            polish(r).filter(|&(t1, _)| {
+                r.in_bracket(t1) && articulated_poly::conditioned(&p, &y, &lengths, t1)
+            })
+        };
+        let x = match quick {
+            Some((_, x)) => x,
+            None => {
+                let r = if r.refined {
+                    *r
+                } else {
+                    match articulated_poly::refine_root(&p, &y, &lengths, r) {
+                        Ok(r) => r,
+                        Err(why) => return Ok(Err(why.to_string())),
+                    }
+                };
+                polish(&r).map_or(r.x, |(_, x)| x)
             }
-        }
+        };
         let before = stats.solutions.len() + stats.singular_continua.len();
         finish(setup, &[Candidate::isolated(x)], stats)?;
         if stats.solutions.len() + stats.singular_continua.len() == before {

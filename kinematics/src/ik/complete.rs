@@ -1300,12 +1300,21 @@ trait Chart {
     fn newton(&self, mut x: Vector2<f64>) -> Option<Vector2<f64>> {
         for _ in 0..40 {
             let (f, j) = self.jacobian(x);
-            let dx = j.lu().solve(&f)?;
+            // Cramer's rule: the 2×2 system needs no pivoting machinery.
+            let det = j[(0, 0)] * j[(1, 1)] - j[(0, 1)] * j[(1, 0)];
+            if det == 0.0 || !det.is_finite() {
+                return None;
+            }
+            let dx = Vector2::new(
+                (f.x * j[(1, 1)] - f.y * j[(0, 1)]) / det,
+                (f.y * j[(0, 0)] - f.x * j[(1, 0)]) / det,
+            );
             x -= dx;
             if !(x.x.is_finite() && x.y.is_finite()) {
                 return None;
             }
-            if dx.amax() < 1e-15 {
+            // Quadratic convergence: after a step below 1e-8 the error is at rounding level.
+            if dx.amax() < 1e-8 {
                 break;
             }
         }

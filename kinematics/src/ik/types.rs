@@ -348,6 +348,11 @@ pub fn rotation_angle_between(a: &Matrix3<f64>, b: &Matrix3<f64>) -> f64 {
     );
     let s = 0.5 * sin_half_vec.norm();
     let c = 0.5 * (m.trace() - 1.0);
+    // The verified solutions' case: atan(s/c) = s/c (1 − (s/c)²/3 + …), so below 1e-6 the
+    // quotient is the angle to 1e-12 relative, without the atan2 call.
+    if s < 1e-6 && c > 0.5 {
+        return s / c;
+    }
     s.atan2(c)
 }
 

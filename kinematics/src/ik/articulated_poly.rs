@@ -79,22 +79,23 @@
 //! multiplies `r³`, so its pessimism costs bisections, never correctness.
 //!
 //! *Isolation.* Each arc is cut into `ARC_GRID` pieces (the whole circle into `GRID`). A
-//! piece of half-width `r` whose end expansions keep `|H|` above its error bound (same sign at
-//! both ends) holds no root; one whose end expansions keep `H'` away from 0 with one sign is
-//! strictly monotone, and so is one whose end expansions keep `H''` of one sign while `H'`
+//! piece of half-width `r` whose end expansions keep `|H|` above its error bound (same sign
+//! at both ends) holds no root; one whose end expansions keep `H'` away from 0 with one sign
+//! is strictly monotone, and so is one whose end expansions keep `H''` of one sign while `H'`
 //! has the same certain sign at both ends (`H'` is then monotone between two values of one
-//! sign). Other pieces are bisected. A maximal run of consecutive monotone pieces
-//! with one sign of `H'` holds at most one root, and exactly one if the signs of `H` at its
-//! ends — which must be certain, i.e. beyond the error bound — differ; its bracket is the
-//! tightest the certain signs at the run's interior arc ends give. The caller polishes the
-//! root on the 2-D reduced system from the bracket's secant point and keeps the result only
-//! if it stays in the bracket (then it is the bracket's one root); otherwise θ1 is first
-//! refined by safeguarded Newton on `H` inside the bracket ([`refine_root`]). A piece narrower than [`MIN_ARC`] still
-//! undecided or a run end with an uncertain sign (a near-double root, e.g. two solutions
-//! merging at a workspace boundary), a root with `|C|` or `|Dt|` too small to recover from
-//! (the `τ = c5 c6 = 0` family at `C = 0`, where `k = A/C` is ∞), a degenerate `H` (`ŷ`
-//! vertical) — each makes [`roots`] give up with a reason, and the caller (the complete
-//! solver) runs the interval subdivision instead. So an answer from here is certified
+//! sign). Other pieces are bisected. A maximal run of consecutive monotone pieces with one
+//! sign of `H'` holds at most one root, and exactly one if the signs of `H` at its ends —
+//! which must be certain, i.e. beyond the error bound — differ; its bracket is the tightest
+//! the certain signs at the run's interior arc ends give. The caller polishes the root on
+//! the 2-D reduced system from the bracket's secant point and keeps the result only if it
+//! stays in the bracket (then it is the bracket's one root); otherwise θ1 is first refined
+//! by safeguarded Newton on `H` inside the bracket ([`refine_root`]). A piece narrower than
+//! [`MIN_ARC`] still undecided or a run end with an uncertain sign (a near-double root, e.g.
+//! two solutions merging at a workspace boundary, or roots clustered in θ1 near the wrist
+//! singularity), a root with `|C|` or `|Dt|` too small to recover from (the `τ = c5 c6 = 0`
+//! family at `C = 0`, where `k = A/C` is ∞), a degenerate `H` (`ŷ` vertical) — each makes
+//! [`roots`] give up with a reason, and the caller (the complete solver) runs the interval
+//! subdivision instead. So an answer from here is certified
 //! whenever it is given.
 
 use std::f64::consts::PI;
@@ -370,7 +371,8 @@ impl HPoly {
 
 #[cfg(test)]
 impl HPoly {
-    /// `H(θ)` from the coefficients, one harmonic at a time (tests only: an independent check of [`HPoly::from_coefficients`]'s recurrence).
+    /// `H(θ)` from the coefficients, one harmonic at a time (tests only: an independent
+    /// check of [`HPoly::from_coefficients`]'s recurrence).
     fn value(&self, theta: f64) -> f64 {
         (0..=H_DEGREE)
             .map(|k| {

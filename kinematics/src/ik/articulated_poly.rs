@@ -62,9 +62,9 @@
 //! (`ρ = |P_h|`; the whole circle when `ρ ≤ L`), widened by a relative 1e-6.
 //!
 //! *Values.* At a point, `H` and its derivatives of orders 1..=5 come first from the
-//! coefficients ([`HPoly::from_coefficients`], with pose-constant error bounds), which is
+//! coefficients (`HPoly::from_coefficients`, with pose-constant error bounds), which is
 //! cheap; where that leaves an arc undecided, `H` and `H'` are replaced by the scalar
-//! formulas above evaluated on first-order jets in θ1 ([`sharpen`]) with a rigorous running
+//! formulas above evaluated on first-order jets in θ1 (`sharpen`) with a rigorous running
 //! error bound per component (standard model `fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`,
 //! second-order terms kept; `sin_cos` within 2u). This matters: on the arcs `F` is of order
 //! `L⁴` while its Fourier coefficients are of order `ρ⁴`, so any evaluation through the global
@@ -922,7 +922,7 @@ pub fn refine_root(
 }
 
 /// Whether the arm's closed-form recovery from θ1 is well conditioned there (`C`, `Dt` and
-/// `A` away from 0: see [`MIN_C`], [`MIN_DT`]).
+/// `A` away from 0: `MIN_C`, `MIN_DT`).
 pub fn conditioned(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta1: f64) -> bool {
     let q = at_theta(p, y, k, theta1);
     let yh = y[0].hypot(y[1]);

@@ -346,19 +346,17 @@ impl HPoly {
             (ck, sk) = (ck * c1 - sk * s1, ck * s1 + sk * c1);
             let kf = k as f64;
             let (c, s) = (self.c[k], self.s[k]);
-            // d^j/dθ^j (c cos kθ + s sin kθ) = k^j (c cos(kθ + jπ/2) + s sin(kθ + jπ/2)).
+            // d^j/dθ^j (c cos kθ + s sin kθ) = k^j (c cos(kθ + jπ/2) + s sin(kθ + jπ/2)),
+            // written out (the powers of k are exact).
             let even = c * ck + s * sk;
             let odd = s * ck - c * sk;
-            let mut w = 1.0;
-            for (j, dj) in d.iter_mut().enumerate() {
-                *dj += w * match j % 4 {
-                    0 => even,
-                    1 => odd,
-                    2 => -even,
-                    _ => -odd,
-                };
-                w *= kf;
-            }
+            let (k2, k3) = (kf * kf, kf * kf * kf);
+            d[0] += even;
+            d[1] += kf * odd;
+            d[2] += k2 * -even;
+            d[3] += k3 * -odd;
+            d[4] += (k3 * kf) * even;
+            d[5] += (k3 * k2) * odd;
         }
         Eval {
             d,

@@ -309,6 +309,7 @@ pub fn generate(model: &RobotModel, target: &Target) -> Generated {
                 out.copy_from_slice(&Self::jacobian_array(q));
             }
 
+            #[inline]
             fn det_unchecked(&self, q: &[f64]) -> f64 {
                 #det_impl
             }
@@ -323,6 +324,13 @@ pub fn generate(model: &RobotModel, target: &Target) -> Generated {
 
             fn dof(&self) -> usize {
                 #dof_lit
+            }
+
+            fn ik_cache(&self) -> ::core::option::Option<&::kinematics::ik::prepared::IkCache> {
+                // One per type: every value of the type has the model above.
+                static CACHE: ::kinematics::ik::prepared::IkCache =
+                    ::kinematics::ik::prepared::IkCache::new();
+                ::core::option::Option::Some(&CACHE)
             }
 
             #plan_method

@@ -25,6 +25,9 @@ pub struct DhRobot {
     prepared: Option<crate::ik::geometric_plan::PreparedPlan>,
     /// The general 6R solver, prepared on first use for a chain without a closed form.
     general: std::sync::OnceLock<Option<crate::ik::general6r::General6r>>,
+    /// The offset-wrist IK set-up, built on first use ([`Kinematics::ik_cache`]; the model
+    /// never changes after loading, so it stays valid).
+    ik_cache: crate::ik::prepared::IkCache,
 }
 
 impl DhRobot {
@@ -36,6 +39,7 @@ impl DhRobot {
             plan,
             prepared: None,
             general: std::sync::OnceLock::new(),
+            ik_cache: crate::ik::prepared::IkCache::new(),
         };
         robot.prepared = plan.map(|p| crate::ik::geometric_plan::PreparedPlan::new(&robot, p));
         robot
@@ -274,6 +278,10 @@ impl Kinematics for DhRobot {
 
     fn model(&self) -> &RobotModel {
         &self.model
+    }
+
+    fn ik_cache(&self) -> Option<&crate::ik::prepared::IkCache> {
+        Some(&self.ik_cache)
     }
 
     fn fk_unchecked(&self, q: &[f64]) -> Matrix4<f64> {

@@ -74,6 +74,19 @@ pub trait Kinematics: Send + Sync {
         None
     }
 
+    /// The robot's IK set-up cache ([`crate::ik::prepared::IkCache`]): the prepared data the
+    /// offset-wrist solvers derive from the model alone, built on first use and kept, so
+    /// that repeated driver calls ([`crate::ik::solver::solve_all`], the free
+    /// [`crate::ik::iterative::iterate`]) do no per-call set-up. `None` (the default): every
+    /// call prepares afresh.
+    ///
+    /// An implementation must return a cache that belongs to this robot's model alone
+    /// (never one shared with a robot of another model): the derive's robots use a `static`
+    /// per type, [`crate::DhRobot`] a field.
+    fn ik_cache(&self) -> Option<&crate::ik::prepared::IkCache> {
+        None
+    }
+
     /// Robot name.
     fn name(&self) -> &str {
         &self.model().name

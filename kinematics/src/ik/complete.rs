@@ -847,6 +847,18 @@ pub struct CompleteSolver<'a> {
     tool_inv: Option<Matrix4<f64>>,
 }
 
+/// A [`CompleteSolver`] without its robot reference: the owned data [`CompleteSolver::new`]
+/// derives from the robot's model (`[ik]` structure, wrist, offset, base and tool inverses),
+/// held by the per-robot cache ([`crate::ik::prepared::IkCache`]).
+#[derive(Clone, Debug)]
+pub(crate) struct CompleteParts {
+    structure: IkStructure,
+    wrist: WristGeometry,
+    l: f64,
+    base_inv: Option<Matrix4<f64>>,
+    tool_inv: Option<Matrix4<f64>>,
+}
+
 impl std::fmt::Debug for CompleteSolver<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("CompleteSolver")
@@ -910,6 +922,43 @@ impl<'a> CompleteSolver<'a> {
     /// The robot this solver was prepared for.
     pub fn robot(&self) -> &'a dyn Kinematics {
         self.robot
+    }
+
+    /// [`CompleteSolver::new`] through the robot's cache ([`Kinematics::ik_cache`]): the
+    /// set-up runs on the robot's first call only (a failure is kept and returned again);
+    /// later calls copy the prepared data. Without a cache, [`CompleteSolver::new`]. Same
+    /// errors as [`CompleteSolver::new`].
+    pub fn for_robot(robot: &'a dyn Kinematics) -> Result<Self, IkError> {
+        match robot.ik_cache() {
+            Some(cache) => Ok(Self::from_parts(robot, cache.complete_parts(robot)?)),
+            None => Self::new(robot),
+        }
+    }
+
+    /// What [`CompleteSolver::new`] read and checked, without the robot reference (for the
+    /// per-robot cache, [`crate::ik::prepared::IkCache`]).
+    pub(crate) fn to_parts(&self) -> CompleteParts {
+        CompleteParts {
+            structure: self.structure.clone(),
+            wrist: self.wrist.clone(),
+            l: self.l,
+            base_inv: self.base_inv,
+            tool_inv: self.tool_inv,
+        }
+    }
+
+    /// The solver [`CompleteSolver::new`] gives for `robot`, rebuilt from the parts it
+    /// computed for that same robot (a copy, no set-up). The caller guarantees that `parts`
+    /// came from `robot` (the cache is owned by the robot: [`Kinematics::ik_cache`]).
+    pub(crate) fn from_parts(robot: &'a dyn Kinematics, parts: &CompleteParts) -> Self {
+        CompleteSolver {
+            robot,
+            structure: parts.structure.clone(),
+            wrist: parts.wrist.clone(),
+            l: parts.l,
+            base_inv: parts.base_inv,
+            tool_inv: parts.tool_inv,
+        }
     }
 
     fn setup(&self, target: &Matrix4<f64>) -> Setup<'_> {

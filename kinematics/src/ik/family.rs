@@ -205,7 +205,8 @@ impl IkFamily for OffsetDujFamily {
         let res = iterative::iterate_valid(robot, valid, &opts.iterative)?;
         let mut out = res.solutions();
         if opts.numeric_fallback {
-            let wrist = WristGeometry::from_robot(robot)?;
+            let geometry = iterative::geometry(robot)?;
+            let wrist = &geometry.1;
             for t in &res.traces {
                 if t.outcome == BranchOutcome::Converged {
                     continue;
@@ -214,7 +215,7 @@ impl IkFamily for OffsetDujFamily {
                     && let Ok(s) = numeric::solve_valid(robot, valid, seed, &opts.numeric)
                     && numeric_accept(&s, opts.accept_tolerance)
                 {
-                    out.extend(with_wrist_twins(robot, &wrist, pose, s, opts));
+                    out.extend(with_wrist_twins(robot, wrist, pose, s, opts));
                 }
             }
             if out.is_empty() {
@@ -408,18 +409,18 @@ fn with_wrist_twins(
 
 /// The certified path for an offset DUJ robot: [`PreparedSolver`] (the fast-path certificate
 /// per arm branch, the prepared iteration for the settled branches, the complete solver for
-/// the rest), prepared per call; with non-default iteration options the same path through the
-/// free functions.
+/// the rest), prepared once per robot ([`PreparedSolver::for_robot`]: the robot's set-up
+/// cache); with non-default iteration options the same path through the free functions.
 fn complete_path(
     robot: &dyn Kinematics,
     valid: &ValidPose,
     opts: &SolveOptions,
 ) -> Result<(Vec<Solution>, Completeness), IkError> {
     if opts.iterative == IterativeOptions::default() && opts.dedupe_tolerance == DEDUPE_TOLERANCE {
-        return PreparedSolver::new(robot)?.solve_modulo_turns_valid(valid);
+        return PreparedSolver::for_robot(robot)?.solve_modulo_turns_valid(valid);
     }
     // `fast_path_certificate` and `solve_all_detailed` for the checked pose.
-    let certified = CompleteSolver::new(robot)?.certificate_valid(valid)?;
+    let certified = CompleteSolver::for_robot(robot)?.certificate_valid(valid)?;
     if certified.holds
         && let Some(count) = certified.solutions
     {
@@ -438,7 +439,7 @@ fn complete_path(
             return Ok((fast, Completeness::certified()));
         }
     }
-    let detailed = CompleteSolver::new(robot)?.solve_except_valid(valid, [false; 4])?;
+    let detailed = CompleteSolver::for_robot(robot)?.solve_except_valid(valid, [false; 4])?;
     let completeness = detailed.completeness();
     let mut all = detailed.into_result()?;
     all = solutions::dedupe(robot, all, opts.dedupe_tolerance);

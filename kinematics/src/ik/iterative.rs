@@ -75,6 +75,8 @@
 //! random articulated poses this raised the rate at which the generating configuration is
 //! found from 87% to 97% (`tests/ik_table1.rs`).
 
+use std::borrow::Cow;
+
 use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
 
 use crate::ik::arm::ArmGeometry;
@@ -311,9 +313,9 @@ pub fn iterate(
     pose: &Matrix4<f64>,
     opts: &IterativeOptions,
 ) -> Result<IterativeResult, IkError> {
-    let arm = ArmGeometry::from_robot(robot)?;
-    let wrist = WristGeometry::from_robot(robot)?;
-    iterate_with(robot, &arm, &wrist, pose, opts)
+    let geometry = geometry(robot)?;
+    let (arm, wrist) = &*geometry;
+    iterate_with(robot, arm, wrist, pose, opts)
 }
 
 /// [`iterate`] for a pose checked once at the boundary ([`ValidPose`]).
@@ -322,9 +324,24 @@ pub(crate) fn iterate_valid(
     valid: &ValidPose,
     opts: &IterativeOptions,
 ) -> Result<IterativeResult, IkError> {
-    let arm = ArmGeometry::from_robot(robot)?;
-    let wrist = WristGeometry::from_robot(robot)?;
-    iterate_with_valid(robot, &arm, &wrist, valid, opts)
+    let geometry = geometry(robot)?;
+    let (arm, wrist) = &*geometry;
+    iterate_with_valid(robot, arm, wrist, valid, opts)
+}
+
+/// The robot's `[ik]` arm and wrist ([`ArmGeometry::from_robot`], then
+/// [`WristGeometry::from_robot`]): borrowed from its set-up cache when it has one
+/// ([`Kinematics::ik_cache`], built on its first use), read afresh otherwise.
+pub(crate) fn geometry(
+    robot: &dyn Kinematics,
+) -> Result<Cow<'_, (ArmGeometry, WristGeometry)>, IkError> {
+    match robot.ik_cache() {
+        Some(cache) => cache.geometry(robot).map(Cow::Borrowed),
+        None => Ok(Cow::Owned((
+            ArmGeometry::from_robot(robot)?,
+            WristGeometry::from_robot(robot)?,
+        ))),
+    }
 }
 
 /// [`iterate`] with explicit arm and wrist solvers (any [`ArmInverse`] / [`WristInverse`]).

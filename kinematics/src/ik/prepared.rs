@@ -54,15 +54,19 @@
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
 use crate::ik::arm::{AXIS_TOLERANCE, ArmGeometry, REACH_TOLERANCE};
-use crate::ik::complete::{BranchStatus, CompleteSolver};
+use std::sync::OnceLock;
+
+use crate::ik::complete::{BranchStatus, CompleteParts, CompleteSolver};
 use crate::ik::iterative::IterativeOptions;
 use crate::ik::limits::{self, Representatives};
 use crate::ik::solutions::{self, DEDUPE_TOLERANCE};
+use crate::ik::solver::Strategy;
 use crate::ik::structure::{ArmLengths, WristStructure, ik_structure};
 use crate::ik::types::{
     Completeness, IkError, Method, Solution, ValidPose, inverse_rigid, rotation, translation,
     validate_pose, verify, wrap_angle,
 };
+use crate::ik::wrist::WristGeometry;
 use crate::ik::wrist::{DUJ_SINGULAR_C5C6, OffsetClass, duj_class_from_principal, duj_principal};
 use crate::interpreter::fixed_matrix;
 use crate::model::{ArmSolver, JointKind};
@@ -209,6 +213,23 @@ pub struct PreparedIteration<'a> {
     reference_rotation: bool,
 }
 
+/// A [`PreparedIteration`] without its robot reference: everything
+/// [`PreparedIteration::new`] reads and checks from the robot's model, owned, held by the
+/// per-robot cache ([`IkCache`]).
+#[derive(Clone, Debug)]
+pub(crate) struct IterationParts {
+    arm: ArmGeometry,
+    kind: Loop,
+    arm_joints: [usize; 3],
+    offsets: [f64; 3],
+    revolute: [bool; 3],
+    wrist_joints: [usize; 3],
+    l: f64,
+    tool_inv: Option<Matrix4<f64>>,
+    base_inv: Option<Matrix4<f64>>,
+    reference_rotation: bool,
+}
+
 impl std::fmt::Debug for PreparedIteration<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("PreparedIteration")
@@ -278,6 +299,52 @@ impl<'a> PreparedIteration<'a> {
         };
         prepared.reference_rotation = prepared.check_reference()?;
         Ok(prepared)
+    }
+
+    /// [`PreparedIteration::new`] through the robot's cache ([`Kinematics::ik_cache`]): the
+    /// set-up runs on the robot's first call only (its failure, too, is kept and returned
+    /// again); later calls copy the prepared data. Without a cache, [`PreparedIteration::new`].
+    /// Same errors as [`PreparedIteration::new`].
+    pub fn for_robot(robot: &'a dyn Kinematics) -> Result<Self, IkError> {
+        match robot.ik_cache() {
+            Some(cache) => Ok(Self::from_parts(robot, cache.iteration_parts(robot)?)),
+            None => Self::new(robot),
+        }
+    }
+
+    /// The owned data of this iteration (see [`IterationParts`]).
+    pub(crate) fn to_parts(&self) -> IterationParts {
+        IterationParts {
+            arm: self.arm.clone(),
+            kind: self.kind,
+            arm_joints: self.arm_joints,
+            offsets: self.offsets,
+            revolute: self.revolute,
+            wrist_joints: self.wrist_joints,
+            l: self.l,
+            tool_inv: self.tool_inv,
+            base_inv: self.base_inv,
+            reference_rotation: self.reference_rotation,
+        }
+    }
+
+    /// The iteration [`PreparedIteration::new`] gives for `robot`, rebuilt from the parts it
+    /// computed for that same robot (a copy, no set-up). The caller guarantees that `parts`
+    /// came from `robot` (the cache is owned by the robot).
+    pub(crate) fn from_parts(robot: &'a dyn Kinematics, parts: &IterationParts) -> Self {
+        PreparedIteration {
+            robot,
+            arm: parts.arm.clone(),
+            kind: parts.kind,
+            arm_joints: parts.arm_joints,
+            offsets: parts.offsets,
+            revolute: parts.revolute,
+            wrist_joints: parts.wrist_joints,
+            l: parts.l,
+            tool_inv: parts.tool_inv,
+            base_inv: parts.base_inv,
+            reference_rotation: parts.reference_rotation,
+        }
     }
 
     /// The robot this iteration was prepared for.
@@ -682,16 +749,31 @@ impl<'a> PreparedSolver<'a> {
     /// Prepares `robot`. Errors: [`IkError::Unsupported`] as [`CompleteSolver::new`] and
     /// [`PreparedIteration::new`] (an offset DUJ wrist on an arm the complete solver covers).
     pub fn new(robot: &'a dyn Kinematics) -> Result<Self, IkError> {
-        let widens = robot.model().joints.iter().any(|j| {
-            j.kind == JointKind::Revolute
-                && j.limits
-                    .is_some_and(|l| l.max - l.min >= std::f64::consts::TAU)
-        });
+        let widens = widens(robot);
         Ok(PreparedSolver {
             complete: CompleteSolver::new(robot)?,
             iteration: PreparedIteration::new(robot)?,
             opts: IterativeOptions::default(),
             widens,
+        })
+    }
+
+    /// [`PreparedSolver::new`] through the robot's cache ([`Kinematics::ik_cache`]): the
+    /// set-up (complete solver and iteration) runs on the robot's first call only — a failed
+    /// one too: its error is kept and returned on every later call — and later calls copy the
+    /// prepared data (about a kilobyte, no allocation). Without a cache (a robot type that
+    /// does not provide one), [`PreparedSolver::new`]. This is what the driver
+    /// ([`crate::ik::solver::solve_all`]) uses. Same errors as [`PreparedSolver::new`].
+    pub fn for_robot(robot: &'a dyn Kinematics) -> Result<Self, IkError> {
+        let Some(cache) = robot.ik_cache() else {
+            return Self::new(robot);
+        };
+        let parts = cache.solver_parts(robot)?;
+        Ok(PreparedSolver {
+            complete: CompleteSolver::from_parts(robot, &parts.complete),
+            iteration: PreparedIteration::from_parts(robot, &parts.iteration),
+            opts: IterativeOptions::default(),
+            widens: parts.widens,
         })
     }
 
@@ -983,6 +1065,132 @@ impl<'a> PreparedSolver<'a> {
             }
             Err(e) => Err(e),
         }
+    }
+}
+
+/// Some revolute joint's limits span a full turn or more.
+fn widens(robot: &dyn Kinematics) -> bool {
+    robot.model().joints.iter().any(|j| {
+        j.kind == JointKind::Revolute
+            && j.limits
+                .is_some_and(|l| l.max - l.min >= std::f64::consts::TAU)
+    })
+}
+
+/// A [`PreparedSolver`] without its robot reference: the complete solver's and the
+/// iteration's owned data (the iteration's may be an error while the complete solver's is
+/// not, so the two are cached apart).
+#[derive(Clone, Debug)]
+pub(crate) struct SolverParts {
+    complete: CompleteParts,
+    iteration: IterationParts,
+    widens: bool,
+}
+
+/// The IK set-up of one robot, computed from its model on first use and kept: the prepared
+/// complete solver ([`CompleteSolver::new`]), the prepared iteration
+/// ([`PreparedIteration::new`]), the `[ik]` arm and wrist geometry the free iterative method
+/// reads ([`ArmGeometry::from_robot`], [`WristGeometry::from_robot`]) and the driver's
+/// strategy ([`crate::ik::solver::strategy`]). Each entry is built once, by the first call
+/// that needs it, and a failed set-up is kept as its error (returned again, never
+/// recomputed). The entries hold owned data only (no robot reference), so the cache is
+/// `Send + Sync` and can live in a `static`.
+///
+/// A robot provides one through [`Kinematics::ik_cache`]: the derive's robots a `static` per
+/// type (every value of a generated type has the same model), [`crate::DhRobot`] a field (its
+/// model cannot change after loading). A cache must belong to one robot model alone: the
+/// entries are used for whichever robot hands the cache out, without comparing models.
+/// Cloning copies the entries built so far (valid for a clone of the same robot).
+#[derive(Clone, Default)]
+pub struct IkCache {
+    complete: OnceLock<Result<CompleteParts, IkError>>,
+    iteration: OnceLock<Result<IterationParts, IkError>>,
+    solver: OnceLock<Result<SolverParts, IkError>>,
+    geometry: OnceLock<Result<(ArmGeometry, WristGeometry), IkError>>,
+    strategy: OnceLock<Result<Strategy, IkError>>,
+}
+
+impl std::fmt::Debug for IkCache {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let state = |built: bool| if built { "built" } else { "empty" };
+        f.debug_struct("IkCache")
+            .field("complete", &state(self.complete.get().is_some()))
+            .field("iteration", &state(self.iteration.get().is_some()))
+            .field("geometry", &state(self.geometry.get().is_some()))
+            .field("strategy", &self.strategy.get())
+            .finish()
+    }
+}
+
+/// The entry of `cell`, built by `build` on first use; a failed build is kept as its error.
+fn cached<T>(
+    cell: &OnceLock<Result<T, IkError>>,
+    build: impl FnOnce() -> Result<T, IkError>,
+) -> Result<&T, IkError> {
+    cell.get_or_init(build).as_ref().map_err(Clone::clone)
+}
+
+impl IkCache {
+    /// An empty cache (for a `static`: `static CACHE: IkCache = IkCache::new();`).
+    pub const fn new() -> Self {
+        IkCache {
+            complete: OnceLock::new(),
+            iteration: OnceLock::new(),
+            solver: OnceLock::new(),
+            geometry: OnceLock::new(),
+            strategy: OnceLock::new(),
+        }
+    }
+
+    /// [`CompleteSolver::new`]'s data for `robot` (the robot owning this cache).
+    pub(crate) fn complete_parts(&self, robot: &dyn Kinematics) -> Result<&CompleteParts, IkError> {
+        cached(&self.complete, || {
+            CompleteSolver::new(robot).map(|c| c.to_parts())
+        })
+    }
+
+    /// [`PreparedIteration::new`]'s data for `robot` (the robot owning this cache).
+    pub(crate) fn iteration_parts(
+        &self,
+        robot: &dyn Kinematics,
+    ) -> Result<&IterationParts, IkError> {
+        cached(&self.iteration, || {
+            PreparedIteration::new(robot).map(|p| p.to_parts())
+        })
+    }
+
+    /// [`PreparedSolver::new`]'s data for `robot`: the complete solver's error first, as
+    /// [`PreparedSolver::new`] reports it.
+    pub(crate) fn solver_parts(&self, robot: &dyn Kinematics) -> Result<&SolverParts, IkError> {
+        cached(&self.solver, || {
+            Ok(SolverParts {
+                complete: self.complete_parts(robot)?.clone(),
+                iteration: self.iteration_parts(robot)?.clone(),
+                widens: widens(robot),
+            })
+        })
+    }
+
+    /// The arm and wrist of `robot`'s `[ik]` section ([`ArmGeometry::from_robot`] then
+    /// [`WristGeometry::from_robot`], the first error reported).
+    pub(crate) fn geometry(
+        &self,
+        robot: &dyn Kinematics,
+    ) -> Result<&(ArmGeometry, WristGeometry), IkError> {
+        cached(&self.geometry, || {
+            Ok((
+                ArmGeometry::from_robot(robot)?,
+                WristGeometry::from_robot(robot)?,
+            ))
+        })
+    }
+
+    /// The driver's strategy for `robot` ([`crate::ik::solver::strategy`]).
+    pub(crate) fn strategy(&self, robot: &dyn Kinematics) -> Result<Strategy, IkError> {
+        cached(&self.strategy, || {
+            crate::ik::solver::strategy_uncached(robot)
+        })
+        .copied()
     }
 }
 

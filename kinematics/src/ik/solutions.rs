@@ -7,9 +7,7 @@
 //! plain differences for prismatic joints (metres): [`distance`] is the Euclidean norm of
 //! those differences, [`max_difference`] their largest absolute value.
 
-use crate::ik::arm::ArmGeometry;
 use crate::ik::types::{rotation, translation, wrap_angle};
-use crate::ik::wrist::WristGeometry;
 use crate::model::JointKind;
 use crate::robot::Kinematics;
 
@@ -35,8 +33,8 @@ pub struct BranchId {
 /// at a singularity where the branch is undefined.
 pub fn branch_of(robot: &dyn Kinematics, q: &[f64]) -> Option<BranchId> {
     robot.check_joints(q).ok()?;
-    let arm = ArmGeometry::from_robot(robot).ok()?;
-    let wrist = WristGeometry::from_robot(robot).ok()?;
+    let geometry = crate::ik::iterative::geometry(robot).ok()?;
+    let (arm, wrist) = &*geometry;
     let model = robot.model();
     let close = |joints: &[usize; 3], values: &[f64; 3]| {
         joints.iter().zip(values).all(|(&j, &v)| {

@@ -44,7 +44,6 @@
 
 use nalgebra::Matrix4;
 
-use crate::ik::arm::ArmGeometry;
 use crate::ik::closed_form;
 use crate::ik::family::{
     CARTESIAN_DUJ, CYLINDRICAL2_DUJ, DECOUPLED, DUJ_WRIST_ALONE, General6rFamily,
@@ -133,6 +132,14 @@ impl Strategy {
 /// Errors: [`IkError::Unsupported`] if the `[ik]` section names solvers the DH rows do not fit
 /// ([`crate::ik::structure::check_structure`]).
 pub fn strategy(robot: &dyn Kinematics) -> Result<Strategy, IkError> {
+    match robot.ik_cache() {
+        Some(cache) => cache.strategy(robot),
+        None => strategy_uncached(robot),
+    }
+}
+
+/// [`strategy`] computed from the robot's model (what its cache keeps).
+pub(crate) fn strategy_uncached(robot: &dyn Kinematics) -> Result<Strategy, IkError> {
     if let Some(plan) = robot.geometric_plan() {
         return Ok(Strategy::Geometric(plan.family));
     }
@@ -283,22 +290,15 @@ pub fn solve_nearest_with(
     if strategy(robot)? == Strategy::Iterative
         && let Some(branch) = solutions::branch_of(robot, seed)
     {
-        let arm = ArmGeometry::from_robot(robot)?;
-        let wrist = WristGeometry::from_robot(robot)?;
+        let geometry = iterative::geometry(robot)?;
+        let (arm, wrist) = &*geometry;
         let class = wrist
             .classes()
             .get(branch.wrist / 2)
             .copied()
             .unwrap_or(OffsetClass::Principal);
-        let trace = iterative::run_branch(
-            robot,
-            &arm,
-            &wrist,
-            pose,
-            branch.arm,
-            class,
-            &opts.iterative,
-        );
+        let trace =
+            iterative::run_branch(robot, arm, wrist, pose, branch.arm, class, &opts.iterative);
         if let Some(best) = solutions::nearest(robot, &trace.solutions, seed)
             && solutions::distance(robot, &best.joints, seed) <= NEAREST_SHORTCUT
         {

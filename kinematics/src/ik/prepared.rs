@@ -1116,6 +1116,7 @@ impl std::fmt::Debug for IkCache {
         f.debug_struct("IkCache")
             .field("complete", &state(self.complete.get().is_some()))
             .field("iteration", &state(self.iteration.get().is_some()))
+            .field("solver", &state(self.solver.get().is_some()))
             .field("geometry", &state(self.geometry.get().is_some()))
             .field("strategy", &self.strategy.get())
             .finish()

@@ -516,9 +516,9 @@ fn check_options(opts: &IterativeOptions) -> Result<(), IkError> {
     }
 }
 
-/// Current state of a run: joints, forearm pose, hand position error.
+/// Current state of a run: forearm pose, hand position error (the joints it was evaluated
+/// at stay in the caller's buffer).
 struct State {
-    q: Vec<f64>,
     r_f: Matrix3<f64>,
     offset: Vector3<f64>,
     p_hand: Vector3<f64>,
@@ -527,7 +527,9 @@ struct State {
     orientation_error: Option<f64>,
 }
 
-/// Arm branch → joints, forearm → wrist offset → CPE. `Err((singular?, reason))`.
+/// Arm branch → joints, forearm → wrist offset → CPE, evaluated at `q` with the arm joints
+/// set to `x` (and, in [`OffsetMode::WristAngles`], the wrist joints to the class's first
+/// solution), written into `q`. `Err((singular?, reason))`.
 #[allow(clippy::too_many_arguments)]
 fn evaluate<A, W>(
     robot: &dyn Kinematics,
@@ -578,7 +580,6 @@ where
         return Err(IkError::Singular("non-finite CPE".into()));
     }
     Ok(State {
-        q: q.to_vec(),
         r_f,
         offset,
         p_hand,
@@ -685,7 +686,10 @@ where
         solutions: Vec::new(),
         warm_start: *p_f0 != p_t,
     };
+    // `q`: the joints of the accepted state (zeros before the first); `work`: the candidate
+    // step's, swapped into `q` when the step is accepted (no allocation per iteration).
     let mut q = vec![0.0; robot.dof()];
+    let mut work = q.clone();
     let mut p_f = *p_f0;
     let mut newton = opts.newton_threshold;
     let mut growth = 0usize;
@@ -698,16 +702,16 @@ where
         if let (Some(threshold), Some(s)) = (newton, state.as_ref())
             && s.cpe < threshold
         {
-            let mut qw = s.q.clone();
+            work.copy_from_slice(&q);
             let e = p_t - s.p_hand;
-            let ok = set_wrist(wrist, &mut qw, &s.r_f, &r_t, class).is_ok();
-            match newton_arm_step(robot, arm, &qw, &e).filter(|_| ok) {
+            let ok = set_wrist(wrist, &mut work, &s.r_f, &r_t, class).is_ok();
+            match newton_arm_step(robot, arm, &work, &e).filter(|_| ok) {
                 Some(x) => {
                     match evaluate(
                         robot,
                         arm,
                         wrist,
-                        &mut qw,
+                        &mut work,
                         &x,
                         (&r_t, &p_t),
                         class,
@@ -733,11 +737,12 @@ where
                         break;
                     }
                 };
+                work.copy_from_slice(&q);
                 match evaluate(
                     robot,
                     arm,
                     wrist,
-                    &mut q,
+                    &mut work,
                     &x,
                     (&r_t, &p_t),
                     class,
@@ -756,7 +761,7 @@ where
         if let Some(e) = next.orientation_error {
             trace.orientation_error.push(e);
         }
-        q.clone_from(&next.q);
+        std::mem::swap(&mut q, &mut work);
         p_f = p_t - next.r_f * next.offset;
         let cpe = next.cpe;
         state = Some(next);
@@ -784,7 +789,6 @@ where
     let Some(state) = state else {
         return trace;
     };
-    let mut q = state.q;
     let sols = set_wrist(wrist, &mut q, &state.r_f, &r_t, class);
     trace.last_joints = Some(q.clone());
     if trace.outcome != BranchOutcome::Converged {

@@ -50,6 +50,16 @@
 //! [`PreparedSolver::nearest`] picks the nearest of the certified runs' raw joint vectors and
 //! verifies only that one when every branch is settled (no complete solve); otherwise it is
 //! the nearest of [`PreparedSolver::solve_all`].
+//!
+//! # The per-robot cache
+//! [`IkCache`] keeps what the `new` constructors compute from a robot's model (owned data, no
+//! robot reference), built on a robot's first use and returned to every later call, failures
+//! included: [`Kinematics::ik_cache`] hands it out (a `static` per generated robot type, a
+//! field of [`crate::DhRobot`]). [`PreparedSolver::for_robot`],
+//! [`PreparedIteration::for_robot`] and [`CompleteSolver::for_robot`] rebuild the prepared
+//! solvers from it by a copy; the driver ([`crate::ik::solver`]) and the free iterative method
+//! ([`crate::ik::iterative::iterate`]: its arm and wrist geometry) use it, so that a driver
+//! call on an offset-DUJ robot costs what a call on a held [`PreparedSolver`] costs.
 
 use nalgebra::{Matrix3, Matrix4, Vector3};
 

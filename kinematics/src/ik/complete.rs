@@ -2229,7 +2229,8 @@ fn articulated_polynomial(
 
 /// Every real solution for `target` (`T_base_last`, metres) with the bookkeeping of the
 /// reduction; see the module docs for the method, the guarantee and its exclusions. Prepares
-/// the robot on every call; hold a [`CompleteSolver`] to solve many poses.
+/// the robot once (the robot's set-up cache, [`CompleteSolver::for_robot`]); a held
+/// [`CompleteSolver`] saves the cache look-up.
 ///
 /// An empty [`CompleteSolve::solutions`] means no real solution exists (with `certified`, a
 /// proof). Errors: a bad pose ([`ValidPose::new`]); [`IkError::Unsupported`] for robots
@@ -2239,7 +2240,7 @@ pub fn solve_all_detailed(
     robot: &dyn Kinematics,
     target: &Matrix4<f64>,
 ) -> Result<CompleteSolve, IkError> {
-    CompleteSolver::new(robot)?.solve(target)
+    CompleteSolver::for_robot(robot)?.solve(target)
 }
 
 impl CompleteSolver<'_> {
@@ -2450,7 +2451,7 @@ pub fn fast_path_certificate(
     robot: &dyn Kinematics,
     target: &Matrix4<f64>,
 ) -> Result<FastPathCertificate, IkError> {
-    CompleteSolver::new(robot)?.certificate(target)
+    CompleteSolver::for_robot(robot)?.certificate(target)
 }
 
 impl CompleteSolver<'_> {

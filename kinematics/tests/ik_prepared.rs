@@ -162,11 +162,18 @@ fn check_solver(robot: &dyn Kinematics, targets: &[Matrix4<f64>]) {
                 "{mine:?} but the complete solver has {all:?}"
             );
         }
-        // The nearest solution, by brute force over the complete solver's set.
+        // The nearest solution, by brute force over the complete solver's set; the third
+        // seed is 0.02 rad from a solution (the driver's shortcut case).
+        let near = all
+            .first()
+            .map(|s| s.joints.iter().map(|x| x + 0.02).collect::<Vec<f64>>());
         for seed in [
             vec![0.0; 6],
             uniform_q(robot, &mut rng, (0.2, 1.5), (-PI, PI)),
-        ] {
+        ]
+        .into_iter()
+        .chain(near)
+        {
             let best = all
                 .iter()
                 .map(|s| seed_distance(robot, &s.joints, &seed))
@@ -182,6 +189,19 @@ fn check_solver(robot: &dyn Kinematics, targets: &[Matrix4<f64>]) {
                     if s.method == kinematics::ik::Method::Iterative {
                         fast += 1;
                     }
+                }
+                Err(e) => assert!(all.is_empty(), "{e} but {} solutions exist", all.len()),
+            }
+            // The driver: the nearest of every solution too, except that a solution on the
+            // seed's own branch within `NEAREST_SHORTCUT` may answer (documented).
+            match solver::solve_nearest(robot, pose, &seed) {
+                Ok(s) => {
+                    assert!(s.position_error < 1e-9 && s.orientation_error < 1e-9);
+                    let d = seed_distance(robot, &s.joints, &seed);
+                    assert!(
+                        (d - best).abs() < 1e-7 || d <= solver::NEAREST_SHORTCUT,
+                        "driver nearest at {d}, best of the complete set {best}"
+                    );
                 }
                 Err(e) => assert!(all.is_empty(), "{e} but {} solutions exist", all.len()),
             }

@@ -950,6 +950,44 @@ impl<'a> PreparedSolver<'a> {
         Ok((all.into_result()?, false, completeness))
     }
 
+    /// The nearest solution to `seed` where the fast-path certificate settles every branch
+    /// and the robot has no limits spanning a turn: the certified runs give the complete set,
+    /// the nearest raw joint vector is picked and only it is FK-verified. `None` where that
+    /// does not apply (then [`PreparedSolver::solve_all`] decides). `seed` must have been
+    /// checked ([`Kinematics::check_joints`]).
+    pub(crate) fn nearest_certified(&self, valid: &ValidPose, seed: &[f64]) -> Option<Solution> {
+        let robot = self.iteration.robot;
+        let pose = &valid.matrix();
+        if self.widens {
+            return None;
+        }
+        let cert = self.certified(valid).ok()??;
+        if !cert.all || cert.count == 0 {
+            return None;
+        }
+        let target = self.iteration.target(pose);
+        let set = self
+            .iteration
+            .iterate_masked(&target, cert.mask, &self.opts);
+        if 2 * set.converged() != cert.count {
+            return None;
+        }
+        let mut best: Option<(&[f64; 6], usize, f64)> = None;
+        for r in set.runs() {
+            for q in &r.joints {
+                let d = solutions::seed_distance(robot, q, seed);
+                if best.is_none_or(|b| d < b.2) {
+                    best = Some((q, r.iterations, d));
+                }
+            }
+        }
+        let (q, iterations, _) = best?;
+        let s = verify(robot, pose, q.to_vec(), iterations, Method::Iterative);
+        (s.position_error <= self.opts.accept_tolerance
+            && s.orientation_error <= self.opts.accept_tolerance)
+            .then_some(s)
+    }
+
     /// Branch following for a controller: the solution on the seed's own branch (articulated
     /// arm branch from the seed's shoulder sign `L1 + L2 c2 + L3 cψ` and elbow sign `sin θ3`
     /// in reference variables, offset class from the sign of `c5 c6`, and the nearer of the
@@ -1026,34 +1064,8 @@ impl<'a> PreparedSolver<'a> {
         let robot = self.iteration.robot;
         let valid = ValidPose::new(pose)?;
         robot.check_joints(seed)?;
-        if !self.widens
-            && let Some(cert) = self.certified(&valid)?
-            && cert.all
-            && cert.count > 0
-        {
-            let target = self.iteration.target(pose);
-            let set = self
-                .iteration
-                .iterate_masked(&target, cert.mask, &self.opts);
-            if 2 * set.converged() == cert.count {
-                let mut best: Option<(&[f64; 6], usize, f64)> = None;
-                for r in set.runs() {
-                    for q in &r.joints {
-                        let d = solutions::seed_distance(robot, q, seed);
-                        if best.is_none_or(|b| d < b.2) {
-                            best = Some((q, r.iterations, d));
-                        }
-                    }
-                }
-                if let Some((q, iterations, _)) = best {
-                    let s = verify(robot, pose, q.to_vec(), iterations, Method::Iterative);
-                    if s.position_error <= self.opts.accept_tolerance
-                        && s.orientation_error <= self.opts.accept_tolerance
-                    {
-                        return Ok(s);
-                    }
-                }
-            }
+        if let Some(s) = self.nearest_certified(&valid, seed) {
+            return Ok(s);
         }
         match self.solve_all_valid(&valid) {
             Ok(all) => solutions::nearest(robot, &all, seed)

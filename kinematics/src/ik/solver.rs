@@ -52,6 +52,7 @@ use crate::ik::family::{
 use crate::ik::iterative::{self, BranchTrace, IterativeOptions};
 use crate::ik::limits;
 use crate::ik::numeric;
+use crate::ik::prepared::PreparedSolver;
 use crate::ik::solutions;
 use crate::ik::structure::ik_structure;
 use crate::ik::types::{Completeness, IkError, Solution, ValidPose};
@@ -287,6 +288,23 @@ pub fn solve_nearest_with(
 ) -> Result<Solution, IkError> {
     let valid = ValidPose::new(pose)?;
     robot.check_joints(seed)?;
+    // The prepared offset-DUJ path (default options): the certified seed branch, within the
+    // shortcut distance; else the nearest of the certified runs (provably the nearest of all).
+    // Either is what the path below returns, without running the free iteration or
+    // computing every solution.
+    if strategy(robot)? == Strategy::Iterative
+        && *opts == SolveOptions::default()
+        && let Ok(prepared) = PreparedSolver::for_robot(robot)
+    {
+        if let Some(s) = prepared.on_seed_branch(pose, seed)?
+            && solutions::distance(robot, &s.joints, seed) <= NEAREST_SHORTCUT
+        {
+            return Ok(s);
+        }
+        if let Some(s) = prepared.nearest_certified(&valid, seed) {
+            return Ok(s);
+        }
+    }
     if strategy(robot)? == Strategy::Iterative
         && let Some(branch) = solutions::branch_of(robot, seed)
     {

@@ -62,7 +62,7 @@
 //! (`ρ = |P_h|`; the whole circle when `ρ ≤ L`), widened by a relative 1e-6.
 //!
 //! *Values.* At a point, `H` and its derivatives of orders 1..=5 come first from the
-//! coefficients (`HPoly::from_coefficients`, with pose-constant error bounds), which is
+//! coefficients (`HPoly::eval_coefficients`, with pose-constant error bounds), which is
 //! cheap; where that leaves an arc undecided, `H` and `H'` are replaced by the scalar
 //! formulas above evaluated on first-order jets in θ1 (`sharpen`) with a rigorous running
 //! error bound per component (standard model `fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`,
@@ -315,7 +315,7 @@ struct HPoly {
     /// `Σ k^j (|c_k| + |s_k| + err_k)`, `j = 0..=6` (bounds on `|H^(j)|` everywhere).
     norms: [f64; 7],
     /// Error bounds of `H^(j)`, `j = 0..=5`, evaluated from the coefficients
-    /// ([`HPoly::from_coefficients`]): the coefficients' own errors plus the evaluation's,
+    /// ([`HPoly::eval_coefficients`]): the coefficients' own errors plus the evaluation's,
     /// the same at every θ.
     e_coef: [f64; 6],
 }
@@ -338,7 +338,7 @@ impl HPoly {
     /// `c1`, from the coefficients, with the pose-constant error bounds [`HPoly::e_coef`].
     /// Cheap, but on the arcs only a few digits of `H` and `H'` survive (see the module
     /// docs); [`sharpen`] replaces them by the local evaluation where that matters.
-    fn from_coefficients(&self, s1: f64, c1: f64) -> Eval {
+    fn eval_coefficients(&self, s1: f64, c1: f64) -> Eval {
         let (mut ck, mut sk) = (1.0, 0.0);
         let mut d = [0.0; 6];
         d[0] = self.c[0];
@@ -370,7 +370,7 @@ impl HPoly {
 #[cfg(test)]
 impl HPoly {
     /// `H(θ)` from the coefficients, one harmonic at a time (tests only: an independent
-    /// check of [`HPoly::from_coefficients`]'s recurrence).
+    /// check of [`HPoly::eval_coefficients`]'s recurrence).
     fn value(&self, theta: f64) -> f64 {
         (0..=H_DEGREE)
             .map(|k| {
@@ -458,10 +458,10 @@ impl J {
 }
 
 /// `H = F/C²` and its derivatives up to order 5 at `θ`, all from the coefficients
-/// ([`HPoly::from_coefficients`]).
+/// ([`HPoly::eval_coefficients`]).
 fn coarse(h: &HPoly, theta: f64) -> Eval {
     let (s, c) = theta.sin_cos();
-    h.from_coefficients(s, c)
+    h.eval_coefficients(s, c)
 }
 
 /// `e` (an evaluation at `θ`) with `H` and `H'` from the scalar formulas of the module docs
@@ -1166,7 +1166,7 @@ mod tests {
                 "θ = {th}: F = {f}, C²·H = {}",
                 hv * q.c_ * q.c_
             );
-            // The recurrence of `from_coefficients` against one harmonic at a time, value
+            // The recurrence of `eval_coefficients` against one harmonic at a time, value
             // and slope, within the pose-constant bounds it claims.
             let co = coarse(&h, th);
             let slope: f64 = (1..=H_DEGREE)

@@ -433,17 +433,8 @@ impl<'a> PreparedIteration<'a> {
         validate_pose(pose)?;
         check_options(opts)?;
         let target = self.target(pose);
-        let mut set = RunSet {
-            runs: [EMPTY_RUN; 2 * MAX_BRANCHES],
-            len: 0,
-        };
-        for branch in 0..self.branch_count() {
-            for class in OffsetClass::BOTH {
-                set.runs[set.len] = self.run_on(&target, branch, class, opts);
-                set.len += 1;
-            }
-        }
-        Ok(set)
+        let every = ((1u16 << (2 * self.branch_count())) - 1) as u8;
+        Ok(self.iterate_masked(&target, every, opts))
     }
 
     /// Only the runs whose mask bit `(2 branch + class index)` is set (`class index` 0 for
@@ -453,14 +444,16 @@ impl<'a> PreparedIteration<'a> {
             runs: [EMPTY_RUN; 2 * MAX_BRANCHES],
             len: 0,
         };
+        let mut list = [(0usize, OffsetClass::Principal); 2 * MAX_BRANCHES];
         for branch in 0..self.branch_count() {
             for (ci, class) in OffsetClass::BOTH.into_iter().enumerate() {
                 if mask & (1 << (2 * branch + ci)) != 0 {
-                    set.runs[set.len] = self.run_on(target, branch, class, opts);
+                    list[set.len] = (branch, class);
                     set.len += 1;
                 }
             }
         }
+        self.run_many(target, &list[..set.len], opts, &mut set.runs[..set.len]);
         set
     }
 
@@ -491,73 +484,113 @@ impl<'a> PreparedIteration<'a> {
         class: OffsetClass,
         opts: &IterativeOptions,
     ) -> Run {
-        let sl = class.sign() * self.l;
-        let mut run = Run {
-            branch,
-            class,
-            outcome: RunOutcome::IterationLimit,
-            iterations: 0,
-            cpe: f64::INFINITY,
-            joints: [[0.0; 6]; 2],
-        };
-        let mut w = t.p;
-        let mut first = 0.0;
-        let mut prev = f64::INFINITY;
-        let (mut growth, mut slow) = (0usize, 0usize);
-        // The arm at the last evaluated W: articulated `(c1, s1, K3, cψ, sψ)`, chain the
-        // three joint values.
-        let mut x = [0.0; 5];
-        while run.iterations < opts.max_iterations {
-            let iteration = run.iterations + 1;
-            let z = match self.forearm_z(&w, branch, &mut x) {
-                Ok(z) => z,
-                Err(e) => {
-                    run.outcome = e.at(iteration);
-                    return run;
-                }
-            };
-            let v = [z[0] + t.y[0], z[1] + t.y[1], z[2] + t.y[2]];
-            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-            // Also catches NaN.
-            if 0.5 * n < DUJ_SINGULAR_C5C6 || n.is_nan() {
-                run.outcome = RunOutcome::Singular { iteration };
-                return run;
-            }
-            let k = sl / n;
-            let next = [t.p[0] - k * v[0], t.p[1] - k * v[1], t.p[2] - k * v[2]];
-            let d = [next[0] - w[0], next[1] - w[1], next[2] - w[2]];
-            let cpe = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-            run.iterations = iteration;
-            run.cpe = cpe;
-            if cpe < opts.tolerance {
-                run.outcome = RunOutcome::Converged;
-                break;
-            }
-            if iteration == 1 {
-                first = cpe;
-            } else {
-                growth = if cpe > prev { growth + 1 } else { 0 };
-                slow = if cpe > opts.stagnation_ratio * prev {
-                    slow + 1
-                } else {
-                    0
-                };
-                if growth >= opts.divergence_window || cpe > 100.0 * first.max(opts.tolerance) {
-                    run.outcome = RunOutcome::Diverged;
-                    return run;
-                }
-                if slow >= opts.stagnation_window {
-                    run.outcome = RunOutcome::Stagnated;
-                    return run;
-                }
-            }
-            prev = cpe;
-            w = next;
+        let mut st = RunState::new(t, branch, class, self.l);
+        while self.step(t, &mut st, opts) {}
+        self.end(t, st)
+    }
+
+    /// The runs of `list` stepped in lockstep, one iteration of each active run per round:
+    /// every run does exactly what [`PreparedIteration::run_on`] does (the same operations on
+    /// its own state, so the same bits), but the runs' independent dependency chains (square
+    /// roots and divisions) overlap in the processor instead of waiting on each other.
+    fn run_many(
+        &self,
+        t: &Target,
+        list: &[(usize, OffsetClass)],
+        opts: &IterativeOptions,
+        out: &mut [Run],
+    ) {
+        let mut states = [RunState::new(t, 0, OffsetClass::Principal, self.l); 2 * MAX_BRANCHES];
+        let n = list.len().min(states.len());
+        for (st, &(branch, class)) in states.iter_mut().zip(&list[..n]) {
+            *st = RunState::new(t, branch, class, self.l);
         }
-        if run.outcome != RunOutcome::Converged {
+        let mut active = n;
+        while active > 0 {
+            active = 0;
+            for st in &mut states[..n] {
+                if st.active && self.step(t, st, opts) {
+                    active += 1;
+                }
+            }
+        }
+        for (o, st) in out.iter_mut().zip(&states[..n]) {
+            *o = self.end(t, *st);
+        }
+    }
+
+    /// One iteration of `st`'s run; `false` once the run has ended (its outcome set).
+    #[inline(always)]
+    fn step(&self, t: &Target, st: &mut RunState, opts: &IterativeOptions) -> bool {
+        let run = &mut st.run;
+        if run.iterations >= opts.max_iterations {
+            st.active = false;
+            return false;
+        }
+        let iteration = run.iterations + 1;
+        let z = match self.forearm_z(&st.w, run.branch, &mut st.x) {
+            Ok(z) => z,
+            Err(e) => {
+                run.outcome = e.at(iteration);
+                st.active = false;
+                st.failed = true;
+                return false;
+            }
+        };
+        let v = [z[0] + t.y[0], z[1] + t.y[1], z[2] + t.y[2]];
+        let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+        // Also catches NaN.
+        if 0.5 * n < DUJ_SINGULAR_C5C6 || n.is_nan() {
+            run.outcome = RunOutcome::Singular { iteration };
+            st.active = false;
+            st.failed = true;
+            return false;
+        }
+        let k = st.sl / n;
+        let next = [t.p[0] - k * v[0], t.p[1] - k * v[1], t.p[2] - k * v[2]];
+        let d = [next[0] - st.w[0], next[1] - st.w[1], next[2] - st.w[2]];
+        let cpe = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+        run.iterations = iteration;
+        run.cpe = cpe;
+        if cpe < opts.tolerance {
+            run.outcome = RunOutcome::Converged;
+            st.active = false;
+            return false;
+        }
+        if iteration == 1 {
+            st.first = cpe;
+        } else {
+            st.growth = if cpe > st.prev { st.growth + 1 } else { 0 };
+            st.slow = if cpe > opts.stagnation_ratio * st.prev {
+                st.slow + 1
+            } else {
+                0
+            };
+            if st.growth >= opts.divergence_window || cpe > 100.0 * st.first.max(opts.tolerance) {
+                run.outcome = RunOutcome::Diverged;
+                st.active = false;
+                st.failed = true;
+                return false;
+            }
+            if st.slow >= opts.stagnation_window {
+                run.outcome = RunOutcome::Stagnated;
+                st.active = false;
+                st.failed = true;
+                return false;
+            }
+        }
+        st.prev = cpe;
+        st.w = next;
+        true
+    }
+
+    /// The ended run of `st`: the arm and wrist twins where it converged.
+    fn end(&self, t: &Target, st: RunState) -> Run {
+        let mut run = st.run;
+        if st.failed || run.outcome != RunOutcome::Converged {
             return run;
         }
-        match self.finish(t, &w, &x, class) {
+        match self.finish(t, &st.w, &st.x, run.class) {
             Some(joints) => run.joints = joints,
             None => {
                 run.outcome = RunOutcome::Singular {
@@ -670,6 +703,51 @@ impl<'a> PreparedIteration<'a> {
             }
         }
         Some(out)
+    }
+}
+
+/// The state of one run of [`PreparedIteration`] between iterations.
+#[derive(Clone, Copy, Debug)]
+struct RunState {
+    run: Run,
+    /// `σ L`.
+    sl: f64,
+    /// The forearm origin being iterated.
+    w: [f64; 3],
+    /// The arm at the last evaluated `w`: articulated `(c1, s1, K3, cψ, sψ)`, or the chain's
+    /// three joint values.
+    x: [f64; 5],
+    first: f64,
+    prev: f64,
+    growth: usize,
+    slow: usize,
+    /// Still iterating.
+    active: bool,
+    /// Ended by a failure (its outcome says which).
+    failed: bool,
+}
+
+impl RunState {
+    fn new(t: &Target, branch: usize, class: OffsetClass, l: f64) -> RunState {
+        RunState {
+            run: Run {
+                branch,
+                class,
+                outcome: RunOutcome::IterationLimit,
+                iterations: 0,
+                cpe: f64::INFINITY,
+                joints: [[0.0; 6]; 2],
+            },
+            sl: class.sign() * l,
+            w: t.p,
+            x: [0.0; 5],
+            first: 0.0,
+            prev: f64::INFINITY,
+            growth: 0,
+            slow: 0,
+            active: true,
+            failed: false,
+        }
     }
 }
 

@@ -276,7 +276,11 @@ pub const NEAREST_SHORTCUT: f64 = 0.1;
 /// [`NEAREST_SHORTCUT`] of the seed, that one is returned and no other branch is computed
 /// (the trajectory case: the seed is the previous solution). Otherwise, and for the other
 /// strategies (closed forms are cheap), all solutions are computed and the nearest returned;
-/// if there are none, the numeric solver is tried from the seed itself.
+/// if there are none, the numeric solver is tried from the seed itself. With default
+/// options an offset-DUJ robot takes the prepared path first ([`PreparedSolver`]): the seed's
+/// branch when the fast-path certificate proves it contracting, then, where the certificate
+/// settles every branch, the nearest of the certified runs — the same answers without the
+/// free iteration or the full solve.
 ///
 /// Errors: a bad pose; a seed of the wrong length or with non-finite values
 /// ([`IkError::Joints`]); [`IkError::Unreachable`] if nothing was found.

@@ -67,6 +67,7 @@ use crate::ik::arm::{AXIS_TOLERANCE, ArmGeometry, REACH_TOLERANCE};
 use std::sync::OnceLock;
 
 use crate::ik::complete::{BranchStatus, CompleteParts, CompleteSolver};
+use crate::ik::geometric::subproblem::atan2;
 use crate::ik::iterative::IterativeOptions;
 use crate::ik::limits::{self, Representatives};
 use crate::ik::solutions::{self, DEDUPE_TOLERANCE};
@@ -665,9 +666,11 @@ impl<'a> PreparedIteration<'a> {
         match self.kind {
             Loop::Articulated { l3, .. } => {
                 let [c1, s1, k3, cp, sp] = *x;
-                let t1 = s1.atan2(c1);
-                let psi = sp.atan2(cp);
-                let t2 = (w[2] - l3 * sp).atan2(k3 - l3 * cp);
+                // The inlinable atan2 (within 4.5e-16 rad of the library's): the eight runs'
+                // finishing calls overlap instead of each going through libm.
+                let t1 = atan2(s1, c1);
+                let psi = atan2(sp, cp);
+                let t2 = atan2(w[2] - l3 * sp, k3 - l3 * cp);
                 let xs = [t1, t2, psi - t2];
                 for k in 0..3 {
                     let v = xs[k] - self.offsets[k];

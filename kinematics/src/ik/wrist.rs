@@ -30,6 +30,7 @@
 //! reversed joints with coefficient −1, non-orthogonal axes) is handled without a hard-coded
 //! Euler convention. The inverse is Paden–Kahan subproblem 2 followed by subproblem 1.
 
+use crate::ik::geometric::subproblem::atan2;
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
 use crate::ik::structure::{WristStructure, ik_structure};
@@ -106,13 +107,22 @@ pub fn duj_principal(f_r_h: &Matrix3<f64>) -> Result<[f64; 3], IkError> {
     let u = duj_offset_direction(f_r_h)?;
     let rz = Vector3::new(f_r_h[(0, 2)], f_r_h[(1, 2)], f_r_h[(2, 2)]);
     let e = rz - 2.0 * u.dot(&rz) * u;
-    let t4 = e.y.atan2(e.x);
-    let (s4, c4) = t4.sin_cos();
+    // `e` is the unit vector (c4, s4, 0) up to rounding (a reflection of the unit ẑ column),
+    // so its normalised first two entries are c4, s4: no sin_cos of θ4. Both square roots
+    // take entries of at most 1 (no overflow, so no hypot), and the inlinable atan2 is
+    // within 4.5e-16 rad of the library's.
+    let t4 = atan2(e.y, e.x);
+    let h = (e.x * e.x + e.y * e.y).sqrt();
+    let (c4, s4) = if h > 0.0 {
+        (e.x / h, e.y / h)
+    } else {
+        (1.0, 0.0)
+    };
     let s5c6 = u.x * s4 - u.y * c4;
     let s6 = u.x * c4 + u.y * s4;
-    let c6 = s5c6.hypot(u.z);
-    let t5 = s5c6.atan2(u.z);
-    let t6 = s6.atan2(c6);
+    let c6 = (s5c6 * s5c6 + u.z * u.z).sqrt();
+    let t5 = atan2(s5c6, u.z);
+    let t6 = atan2(s6, c6);
     Ok([wrap_angle(t4), wrap_angle(t5), wrap_angle(t6)])
 }
 

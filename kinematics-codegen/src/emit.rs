@@ -1,6 +1,7 @@
 //! Turning DAG outputs into a Rust function body.
 //!
-//! The body is: one `sin_cos` (or lone `sin`/`cos`) per angle the outputs need, then one
+//! The body is: one `sin_cos` ([`kinematics::trig::sin_cos`], inlinable; or a lone library
+//! `sin`/`cos`) per angle the outputs need, then one
 //! `let tN = ...;` per arithmetic node used more than once, then the output expressions.
 //! Single-use nodes are inlined; negations are always inlined (they are free), so a node
 //! reached twice only through negations is still bound once. Parentheses are emitted only
@@ -192,7 +193,7 @@ pub fn body_with(
         stmts.extend(match (sin_used[k], cos_used[k]) {
             (true, true) => {
                 emitter.stats.sin_cos += 1;
-                quote! { let (#s, #c) = #arg.sin_cos(); }
+                quote! { let (#s, #c) = ::kinematics::trig::sin_cos(#arg); }
             }
             (true, false) => {
                 emitter.stats.lone_trig += 1;

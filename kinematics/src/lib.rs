@@ -20,6 +20,7 @@ pub mod robot;
 pub mod singularity;
 #[cfg(test)]
 mod test_support;
+pub mod trig;
 mod urdf_robot;
 
 pub use error::KinematicsError;

@@ -94,7 +94,8 @@ pub fn duj_offset_direction(f_r_h: &Matrix3<f64>) -> Result<Vector3<f64>, IkErro
             0.5 * n
         )));
     }
-    Ok(v / n)
+    // One division, three products.
+    Ok(v * (1.0 / n))
 }
 
 /// The principal DUJ solution `(θ4, θ5, θ6)` (radians, `|θ5|, |θ6| < 90°`) of `F_R_H`, by the
@@ -114,7 +115,8 @@ pub fn duj_principal(f_r_h: &Matrix3<f64>) -> Result<[f64; 3], IkError> {
     let t4 = atan2(e.y, e.x);
     let h = (e.x * e.x + e.y * e.y).sqrt();
     let (c4, s4) = if h > 0.0 {
-        (e.x / h, e.y / h)
+        let inv = 1.0 / h;
+        (e.x * inv, e.y * inv)
     } else {
         (1.0, 0.0)
     };

@@ -27,8 +27,8 @@ const ROUND: f64 = 6_755_399_441_055_744.0;
 #[inline(always)]
 #[must_use]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    // Also false for NaN.
-    if !(x.abs() <= 1e5) {
+    // NaN fails the first test.
+    if x.is_nan() || x.abs() > 1e5 {
         return x.sin_cos();
     }
     let k = (x * TWO_OVER_PI + ROUND) - ROUND;

@@ -27,7 +27,7 @@ const ROUND: f64 = 6_755_399_441_055_744.0;
 #[inline(always)]
 #[must_use]
 pub fn sin_cos(x: f64) -> (f64, f64) {
-    // NaN fails the first test.
+    // NaN and infinities (and huge arguments) go to the library.
     if x.is_nan() || x.abs() > 1e5 {
         return x.sin_cos();
     }
@@ -76,8 +76,8 @@ mod tests {
             let (s0, c0) = x.sin_cos();
             // Relative to the value's own size where it is small (near a zero of sin or
             // cos the reduction must keep relative accuracy), absolute near 1.
-            let es = (s - s0).abs() / s0.abs().max(f64::MIN_POSITIVE).min(1.0).max(1e-300);
-            let ec = (c - c0).abs() / c0.abs().max(f64::MIN_POSITIVE).min(1.0).max(1e-300);
+            let es = (s - s0).abs() / s0.abs().clamp(1e-300, 1.0);
+            let ec = (c - c0).abs() / c0.abs().clamp(1e-300, 1.0);
             worst = worst.max(es).max(ec);
         };
         let mut u = 0.377f64;

@@ -101,9 +101,16 @@ fn no_folding_residue_in_any_robot() {
                 assert!(found.is_empty(), "{name}::{f}: {found:?}\n{body}");
             }
         }
-        assert!(!code.contains("sin_cos()") || !code.contains(".sin_cos().sin_cos"));
+        // Every joint's sine and cosine come from the crate's inlinable `sin_cos`.
+        assert!(
+            !code.contains(".sin_cos()"),
+            "{name}: a library sin_cos call"
+        );
     }
 }
+
+/// How the generated code calls `sin_cos` (the crate's inlinable one).
+const SIN_COS: &str = "::kinematics::trig::sin_cos(";
 
 #[test]
 fn one_sin_cos_per_joint_variable() {
@@ -115,7 +122,7 @@ fn one_sin_cos_per_joint_variable() {
             .filter(|j| j.kind == JointKind::Revolute)
             .count();
         let fk = function(&code, "fk_array");
-        let calls = fk.matches(".sin_cos()").count();
+        let calls = fk.matches(SIN_COS).count();
         let lone = fk.matches(".sin()").count() + fk.matches(".cos()").count();
         // Paper robots: every revolute variable enters FK through both sin and cos, alone.
         assert_eq!(
@@ -136,12 +143,12 @@ fn one_sin_cos_per_joint_variable() {
             if j.kind != JointKind::Revolute || !alone(index) {
                 continue;
             }
-            let call = format!("let (s_{0}, c_{0}) = q[", j.name);
+            let call = format!("let (s_{0}, c_{0}) = {SIN_COS}q[", j.name);
             assert_eq!(fk.matches(&call).count(), 1, "{name}: {call}");
         }
         // The Jacobian has no trig of its own beyond the same one-per-variable set.
         let jac = function(&code, "jacobian_array");
-        assert!(jac.matches(".sin_cos()").count() <= revolute, "{name}");
+        assert!(jac.matches(SIN_COS).count() <= revolute, "{name}");
     }
 }
 
@@ -151,11 +158,13 @@ fn composite_angles_get_their_own_sin_cos() {
     let fk = function(&code, "fk_array");
     // j0, j2, j3 alone; j2 + j3 together; 2 * j5.
     assert!(
-        fk.contains("let (s_j2_j3, c_j2_j3) = (q[2] + q[3]).sin_cos();"),
+        fk.contains("let (s_j2_j3, c_j2_j3) = ::kinematics::trig::sin_cos((q[2] + q[3]));"),
         "{fk}"
     );
-    assert!(fk.contains(".sin_cos();"));
-    assert!(fk.contains("(2.0 * q[5]).sin_cos()"), "{fk}");
+    assert!(
+        fk.contains("::kinematics::trig::sin_cos((2.0 * q[5]))"),
+        "{fk}"
+    );
 }
 
 #[test]

@@ -64,6 +64,7 @@
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
 use crate::ik::arm::{AXIS_TOLERANCE, ArmGeometry, REACH_TOLERANCE};
+use std::borrow::Cow;
 use std::sync::OnceLock;
 
 use crate::ik::complete::{BranchStatus, CompleteParts, CompleteSolver};
@@ -205,6 +206,16 @@ fn reference_rotation(c1: f64, s1: f64, cp: f64, sp: f64) -> Matrix3<f64> {
 /// metres, Craig's modified DH.
 pub struct PreparedIteration<'a> {
     robot: &'a dyn Kinematics,
+    /// What [`PreparedIteration::new`] read and checked from the robot's model: owned, or
+    /// borrowed from the robot's cache ([`PreparedIteration::for_robot`]).
+    parts: Cow<'a, IterationParts>,
+}
+
+/// A [`PreparedIteration`] without its robot reference: everything
+/// [`PreparedIteration::new`] reads and checks from the robot's model, owned, held by the
+/// per-robot cache ([`IkCache`]).
+#[derive(Clone, Debug)]
+pub(crate) struct IterationParts {
     arm: ArmGeometry,
     kind: Loop,
     arm_joints: [usize; 3],
@@ -224,29 +235,12 @@ pub struct PreparedIteration<'a> {
     reference_rotation: bool,
 }
 
-/// A [`PreparedIteration`] without its robot reference: everything
-/// [`PreparedIteration::new`] reads and checks from the robot's model, owned, held by the
-/// per-robot cache ([`IkCache`]).
-#[derive(Clone, Debug)]
-pub(crate) struct IterationParts {
-    arm: ArmGeometry,
-    kind: Loop,
-    arm_joints: [usize; 3],
-    offsets: [f64; 3],
-    revolute: [bool; 3],
-    wrist_joints: [usize; 3],
-    l: f64,
-    tool_inv: Option<Matrix4<f64>>,
-    base_inv: Option<Matrix4<f64>>,
-    reference_rotation: bool,
-}
-
 impl std::fmt::Debug for PreparedIteration<'_> {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("PreparedIteration")
             .field("robot", &self.robot.name())
-            .field("loop", &self.kind)
-            .field("l", &self.l)
+            .field("loop", &self.parts.kind)
+            .field("l", &self.parts.l)
             .finish()
     }
 }
@@ -293,8 +287,7 @@ impl<'a> PreparedIteration<'a> {
             },
             _ => Loop::Chain,
         };
-        let mut prepared = PreparedIteration {
-            robot,
+        let parts = IterationParts {
             arm: ArmGeometry::from_model(model)?,
             kind,
             arm_joints: arm_s.joints,
@@ -308,7 +301,14 @@ impl<'a> PreparedIteration<'a> {
             base_inv: model.base.as_ref().map(|b| inverse_rigid(&fixed_matrix(b))),
             reference_rotation: false,
         };
-        prepared.reference_rotation = prepared.check_reference()?;
+        let mut prepared = PreparedIteration {
+            robot,
+            parts: Cow::Owned(parts),
+        };
+        let reference_rotation = prepared.check_reference()?;
+        if let Cow::Owned(parts) = &mut prepared.parts {
+            parts.reference_rotation = reference_rotation;
+        }
         Ok(prepared)
     }
 
@@ -325,36 +325,16 @@ impl<'a> PreparedIteration<'a> {
 
     /// The owned data of this iteration (see [`IterationParts`]).
     pub(crate) fn to_parts(&self) -> IterationParts {
-        IterationParts {
-            arm: self.arm.clone(),
-            kind: self.kind,
-            arm_joints: self.arm_joints,
-            offsets: self.offsets,
-            revolute: self.revolute,
-            wrist_joints: self.wrist_joints,
-            l: self.l,
-            tool_inv: self.tool_inv,
-            base_inv: self.base_inv,
-            reference_rotation: self.reference_rotation,
-        }
+        self.parts.clone().into_owned()
     }
 
-    /// The iteration [`PreparedIteration::new`] gives for `robot`, rebuilt from the parts it
-    /// computed for that same robot (a copy, no set-up). The caller guarantees that `parts`
+    /// The iteration [`PreparedIteration::new`] gives for `robot`, on the parts it computed
+    /// for that same robot (borrowed: no set-up, no copy). The caller guarantees that `parts`
     /// came from `robot` (the cache is owned by the robot).
-    pub(crate) fn from_parts(robot: &'a dyn Kinematics, parts: &IterationParts) -> Self {
+    pub(crate) fn from_parts(robot: &'a dyn Kinematics, parts: &'a IterationParts) -> Self {
         PreparedIteration {
             robot,
-            arm: parts.arm.clone(),
-            kind: parts.kind,
-            arm_joints: parts.arm_joints,
-            offsets: parts.offsets,
-            revolute: parts.revolute,
-            wrist_joints: parts.wrist_joints,
-            l: parts.l,
-            tool_inv: parts.tool_inv,
-            base_inv: parts.base_inv,
-            reference_rotation: parts.reference_rotation,
+            parts: Cow::Borrowed(parts),
         }
     }
 
@@ -365,21 +345,21 @@ impl<'a> PreparedIteration<'a> {
 
     /// Number of arm branches (runs per offset class).
     pub fn branch_count(&self) -> usize {
-        self.arm.branch_count()
+        self.parts.arm.branch_count()
     }
 
     /// Articulated only: the trig-free reference forearm (z axis and origin in frame 0) must
     /// match the robot's forearm chain at two configurations; returns whether the whole
     /// reference rotation matches too.
     fn check_reference(&self) -> Result<bool, IkError> {
-        let Loop::Articulated { l1, l2, l3, .. } = self.kind else {
+        let Loop::Articulated { l1, l2, l3, .. } = self.parts.kind else {
             return Ok(false);
         };
         let mut rotation_matches = true;
         for x in [[0.31, -0.73, 0.52], [-1.9, 2.3, 0.87]] {
             let mut q = [0.0; 6];
             for k in 0..3 {
-                q[self.arm_joints[k]] = x[k] - self.offsets[k];
+                q[self.parts.arm_joints[k]] = x[k] - self.parts.offsets[k];
             }
             let (s1, c1) = x[0].sin_cos();
             let (s2, c2) = x[1].sin_cos();
@@ -391,7 +371,7 @@ impl<'a> PreparedIteration<'a> {
                 .robot
                 .forearm_unchecked(&q)
                 .ok_or_else(|| IkError::Unsupported("robot has no forearm chain".into()))?;
-            if let Some(b) = &self.base_inv {
+            if let Some(b) = &self.parts.base_inv {
                 t = b * t;
             }
             let z_chain = Vector3::new(t[(0, 2)], t[(1, 2)], t[(2, 2)]);
@@ -410,11 +390,11 @@ impl<'a> PreparedIteration<'a> {
 
     fn target(&self, pose: &Matrix4<f64>) -> Target {
         let mut t_h = *pose;
-        if let Some(tool_inv) = &self.tool_inv {
+        if let Some(tool_inv) = &self.parts.tool_inv {
             t_h *= tool_inv;
         }
-        if self.kind != Loop::Chain
-            && let Some(base_inv) = &self.base_inv
+        if self.parts.kind != Loop::Chain
+            && let Some(base_inv) = &self.parts.base_inv
         {
             t_h = base_inv * t_h;
         }
@@ -485,7 +465,7 @@ impl<'a> PreparedIteration<'a> {
         class: OffsetClass,
         opts: &IterativeOptions,
     ) -> Run {
-        let mut st = RunState::new(t, branch, class, self.l);
+        let mut st = RunState::new(t, branch, class, self.parts.l);
         while self.step(t, &mut st, opts) {}
         self.end(t, st)
     }
@@ -501,10 +481,11 @@ impl<'a> PreparedIteration<'a> {
         opts: &IterativeOptions,
         out: &mut [Run],
     ) {
-        let mut states = [RunState::new(t, 0, OffsetClass::Principal, self.l); 2 * MAX_BRANCHES];
+        let mut states =
+            [RunState::new(t, 0, OffsetClass::Principal, self.parts.l); 2 * MAX_BRANCHES];
         let n = list.len().min(states.len());
         for (st, &(branch, class)) in states.iter_mut().zip(&list[..n]) {
-            *st = RunState::new(t, branch, class, self.l);
+            *st = RunState::new(t, branch, class, self.parts.l);
         }
         let mut active = n;
         while active > 0 {
@@ -606,7 +587,7 @@ impl<'a> PreparedIteration<'a> {
     /// the articulated `(c1, s1, K3, cψ, sψ)` (or the chain's three joint values) into `x`.
     #[inline]
     fn forearm_z(&self, w: &[f64; 3], branch: usize, x: &mut [f64; 5]) -> Result<[f64; 3], Fail> {
-        match self.kind {
+        match self.parts.kind {
             Loop::Articulated {
                 l1, c0, inv_2l3, ..
             } => {
@@ -638,14 +619,18 @@ impl<'a> PreparedIteration<'a> {
             }
             Loop::Chain => {
                 let p = Vector3::new(w[0], w[1], w[2]);
-                let joints = self.arm.solve_branch(&p, branch).map_err(|e| match e {
-                    IkError::Singular(_) => Fail::Singular,
-                    _ => Fail::Unreachable,
-                })?;
+                let joints = self
+                    .parts
+                    .arm
+                    .solve_branch(&p, branch)
+                    .map_err(|e| match e {
+                        IkError::Singular(_) => Fail::Singular,
+                        _ => Fail::Unreachable,
+                    })?;
                 *x = [joints[0], joints[1], joints[2], 0.0, 0.0];
                 let mut q = [0.0; 6];
                 for k in 0..3 {
-                    q[self.arm_joints[k]] = joints[k];
+                    q[self.parts.arm_joints[k]] = joints[k];
                 }
                 let t_f = self.robot.forearm_unchecked(&q).ok_or(Fail::Singular)?;
                 Ok([t_f[(0, 2)], t_f[(1, 2)], t_f[(2, 2)]])
@@ -663,7 +648,7 @@ impl<'a> PreparedIteration<'a> {
     ) -> Option<[[f64; 6]; 2]> {
         let mut q = [0.0; 6];
         let mut f_r_h = None;
-        match self.kind {
+        match self.parts.kind {
             Loop::Articulated { l3, .. } => {
                 let [c1, s1, k3, cp, sp] = *x;
                 // The inlinable atan2 (within 4.5e-16 rad of the library's): the eight runs'
@@ -673,16 +658,20 @@ impl<'a> PreparedIteration<'a> {
                 let t2 = atan2(w[2] - l3 * sp, k3 - l3 * cp);
                 let xs = [t1, t2, psi - t2];
                 for k in 0..3 {
-                    let v = xs[k] - self.offsets[k];
-                    q[self.arm_joints[k]] = if self.revolute[k] { wrap_angle(v) } else { v };
+                    let v = xs[k] - self.parts.offsets[k];
+                    q[self.parts.arm_joints[k]] = if self.parts.revolute[k] {
+                        wrap_angle(v)
+                    } else {
+                        v
+                    };
                 }
-                if self.reference_rotation {
+                if self.parts.reference_rotation {
                     f_r_h = Some(reference_rotation(c1, s1, cp, sp) * t.r_h);
                 }
             }
             Loop::Chain => {
                 for k in 0..3 {
-                    q[self.arm_joints[k]] = x[k];
+                    q[self.parts.arm_joints[k]] = x[k];
                 }
             }
         }
@@ -691,7 +680,7 @@ impl<'a> PreparedIteration<'a> {
             None => {
                 let t_f = self.robot.forearm_unchecked(&q)?;
                 let f_r_last = rotation(&t_f).transpose() * rotation(&t.pose);
-                match &self.tool_inv {
+                match &self.parts.tool_inv {
                     Some(ti) => f_r_last * rotation(ti),
                     None => f_r_last,
                 }
@@ -701,7 +690,7 @@ impl<'a> PreparedIteration<'a> {
         let twins = duj_class_from_principal(&p, class);
         let mut out = [q; 2];
         for (o, angles) in out.iter_mut().zip(&twins) {
-            for (k, &j) in self.wrist_joints.iter().enumerate() {
+            for (k, &j) in self.parts.wrist_joints.iter().enumerate() {
                 o[j] = angles[k];
             }
         }
@@ -1012,7 +1001,7 @@ impl<'a> PreparedSolver<'a> {
         }
         // Articulated, not every branch settled: the θ1 polynomial (certified, distinct,
         // sorted); the restricted subdivision only where it gives up.
-        if matches!(self.iteration.kind, Loop::Articulated { .. })
+        if matches!(self.iteration.parts.kind, Loop::Articulated { .. })
             && let Ok(all) = self.complete.solve_polynomial_valid(valid)?
         {
             let completeness = all.completeness();
@@ -1088,14 +1077,18 @@ impl<'a> PreparedSolver<'a> {
         let robot = self.iteration.robot;
         let valid = ValidPose::new(pose)?;
         robot.check_joints(seed)?;
-        let Loop::Articulated { l1, l2, l3, .. } = self.iteration.kind else {
+        let Loop::Articulated { l1, l2, l3, .. } = self.iteration.parts.kind else {
             return Ok(None);
         };
         let it = &self.iteration;
-        let x: [f64; 3] = std::array::from_fn(|k| seed[it.arm_joints[k]] + it.offsets[k]);
+        let x: [f64; 3] =
+            std::array::from_fn(|k| seed[it.parts.arm_joints[k]] + it.parts.offsets[k]);
         let reach = l1 + l2 * x[1].cos() + l3 * (x[1] + x[2]).cos();
         let s3 = x[2].sin();
-        let (t5, t6) = (seed[it.wrist_joints[1]], seed[it.wrist_joints[2]]);
+        let (t5, t6) = (
+            seed[it.parts.wrist_joints[1]],
+            seed[it.parts.wrist_joints[2]],
+        );
         let c5c6 = t5.cos() * t6.cos();
         if reach == 0.0 || !(reach.is_finite() && s3.is_finite() && c5c6.is_finite()) {
             return Ok(None);
@@ -1307,13 +1300,13 @@ mod tests {
     fn articulated_reference_rotation_is_the_chains() {
         let r = robot("articulated-duj");
         let p = PreparedIteration::new(&r).unwrap();
-        assert!(matches!(p.kind, Loop::Articulated { .. }));
+        assert!(matches!(p.parts.kind, Loop::Articulated { .. }));
         assert!(
-            p.reference_rotation,
+            p.parts.reference_rotation,
             "ERRATA's forearm rotation should match the chain"
         );
         let c = robot("cylindrical1-duj");
         let p = PreparedIteration::new(&c).unwrap();
-        assert_eq!(p.kind, Loop::Chain);
+        assert_eq!(p.parts.kind, Loop::Chain);
     }
 }

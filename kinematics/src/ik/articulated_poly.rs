@@ -988,7 +988,7 @@ pub fn roots(
     let certain = |v: (f64, f64)| v.0.abs() > v.1;
     let mut found = [[(0.0f64, 0.0f64); 2]; MAX_ROOTS];
     let mut nroots = 0usize;
-    // Heap buffers, allocated once per pose: zero-filling the fixed-size arrays cost more.
+    // Reused across the segments; `MAX_ARCS` and `STACK` bound their growth.
     let mut arcs: Vec<Arc> = Vec::with_capacity(64);
     let mut stack: Vec<(f64, f64, Eval, Eval)> = Vec::with_capacity(STACK);
     for &(seg_lo, seg_hi, n_grid) in &segments[..n_segments] {

@@ -296,7 +296,8 @@ pub fn solve_nearest_with(
     // shortcut distance; else the nearest of the certified runs (provably the nearest of all).
     // Either is what the path below returns, without running the free iteration or
     // computing every solution.
-    if strategy(robot)? == Strategy::Iterative
+    let iterative = strategy(robot)? == Strategy::Iterative;
+    if iterative
         && *opts == SolveOptions::default()
         && let Ok(prepared) = PreparedSolver::for_robot(robot)
     {
@@ -309,9 +310,7 @@ pub fn solve_nearest_with(
             return Ok(s);
         }
     }
-    if strategy(robot)? == Strategy::Iterative
-        && let Some(branch) = solutions::branch_of(robot, seed)
-    {
+    if iterative && let Some(branch) = solutions::branch_of(robot, seed) {
         let geometry = iterative::geometry(robot)?;
         let (arm, wrist) = &*geometry;
         let class = wrist

@@ -103,6 +103,47 @@ fn prepared_iteration_follows_the_iterative_method() {
     }
 }
 
+/// The runs of one `iterate` call are evaluated together as lanes (eight, then narrower as
+/// runs end); each must be exactly the run done alone (`run`, one lane), bit for bit, also
+/// when runs end by the iteration cap, stagnation or unreachability.
+#[test]
+fn runs_evaluated_together_are_the_runs_alone() {
+    let robot = &robots::ArticulatedDuj;
+    let prepared = PreparedIteration::new(robot).unwrap();
+    let capped = IterativeOptions {
+        max_iterations: 4,
+        ..IterativeOptions::default()
+    };
+    let strict = IterativeOptions {
+        stagnation_ratio: 0.2,
+        stagnation_window: 1,
+        ..IterativeOptions::default()
+    };
+    let mut outcomes = std::collections::BTreeSet::new();
+    for opts in [IterativeOptions::default(), capped, strict] {
+        for pose in poses(robot, 150, 23) {
+            let set = prepared.iterate(&pose, &opts).unwrap();
+            for run in set.runs() {
+                let alone = prepared.run(&pose, run.branch, run.class, &opts).unwrap();
+                assert_eq!(*run, alone, "{pose}");
+                outcomes.insert(
+                    format!("{:?}", run.outcome)
+                        .split(' ')
+                        .next()
+                        .map(String::from),
+                );
+            }
+        }
+    }
+    // The comparison saw runs ending in each of these ways.
+    for o in ["Converged", "Unreachable", "IterationLimit", "Stagnated"] {
+        assert!(
+            outcomes.contains(&Some(o.to_string())),
+            "{o} not seen: {outcomes:?}"
+        );
+    }
+}
+
 #[test]
 fn prepared_iteration_works_on_the_generated_robot() {
     let generated = &robots::ArticulatedDuj;

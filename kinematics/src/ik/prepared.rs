@@ -23,7 +23,10 @@
 //! `(M/D, sqrt(1 − M²/D²))` by the angle-sum formulas, `ẑ_F = (c1 cψ, s1 cψ, sψ)`: one
 //! square root for `|W_h|`, one for `D`, one for `sqrt(1 − ·)`, one for `|ẑ_F + ŷ|` per
 //! iteration. That reference geometry is cross-checked against the robot's own forearm chain
-//! at prepare time. Other regional arms use [`ArmGeometry::solve_branch`] and the robot's
+//! at prepare time. The runs of one pose are evaluated together as lanes (structure of arrays,
+//! packed square roots and divisions; a narrower kernel once half of the runs have ended), each
+//! lane doing exactly its run's scalar operations, so a run gives the same bits together or
+//! alone. Other regional arms use [`ArmGeometry::solve_branch`] and the robot's
 //! (generated or interpreted) forearm chain in the loop.
 //!
 //! A converged run takes its arm angles in closed form (three `atan2`) and its two wrist
@@ -63,7 +66,7 @@
 
 use nalgebra::{Matrix3, Matrix4, Vector3};
 
-use crate::ik::arm::{AXIS_TOLERANCE, ArmGeometry, REACH_TOLERANCE};
+use crate::ik::arm::ArmGeometry;
 use std::borrow::Cow;
 use std::sync::OnceLock;
 
@@ -83,6 +86,8 @@ use crate::ik::wrist::{DUJ_SINGULAR_C5C6, OffsetClass, duj_class_from_principal,
 use crate::interpreter::fixed_matrix;
 use crate::model::{ArmSolver, JointKind};
 use crate::robot::Kinematics;
+
+mod lanes;
 
 /// Most arm branches of any regional arm (articulated and PUMA: 4).
 pub const MAX_BRANCHES: usize = 4;
@@ -465,15 +470,16 @@ impl<'a> PreparedIteration<'a> {
         class: OffsetClass,
         opts: &IterativeOptions,
     ) -> Run {
-        let mut st = RunState::new(t, branch, class, self.parts.l);
-        while self.step(t, &mut st, opts) {}
-        self.end(t, st)
+        let mut out = [EMPTY_RUN];
+        self.run_many(t, &[(branch, class)], opts, &mut out);
+        out[0]
     }
 
-    /// The runs of `list` stepped in lockstep, one iteration of each active run per round:
-    /// every run does exactly what [`PreparedIteration::run_on`] does (the same operations on
-    /// its own state, so the same bits), but the runs' independent dependency chains (square
-    /// roots and divisions) overlap in the processor instead of waiting on each other.
+    /// The runs of `list`, each to its end. The articulated loop evaluates them as lanes
+    /// ([`lanes`]); the chain loop steps them in lockstep, one iteration of each active run
+    /// per round. Either way every run does exactly its own operations (the same bits as
+    /// alone), but the runs' independent dependency chains (square roots and divisions)
+    /// overlap instead of waiting on each other.
     fn run_many(
         &self,
         t: &Target,
@@ -484,15 +490,25 @@ impl<'a> PreparedIteration<'a> {
         let mut states =
             [RunState::new(t, 0, OffsetClass::Principal, self.parts.l); 2 * MAX_BRANCHES];
         let n = list.len().min(states.len());
-        for (st, &(branch, class)) in states.iter_mut().zip(&list[..n]) {
-            *st = RunState::new(t, branch, class, self.parts.l);
-        }
-        let mut active = n;
-        while active > 0 {
-            active = 0;
-            for st in &mut states[..n] {
-                if st.active && self.step(t, st, opts) {
-                    active += 1;
+        match self.parts.kind {
+            Loop::Articulated {
+                l1, c0, inv_2l3, ..
+            } => {
+                let g = lanes::Articulated { l1, c0, inv_2l3 };
+                lanes::run(&g, t, self.parts.l, &list[..n], opts, &mut states[..n]);
+            }
+            Loop::Chain => {
+                for (st, &(branch, class)) in states.iter_mut().zip(&list[..n]) {
+                    *st = RunState::new(t, branch, class, self.parts.l);
+                }
+                let mut active = n;
+                while active > 0 {
+                    active = 0;
+                    for st in &mut states[..n] {
+                        if st.active && self.chain_step(t, st, opts) {
+                            active += 1;
+                        }
+                    }
                 }
             }
         }
@@ -501,69 +517,29 @@ impl<'a> PreparedIteration<'a> {
         }
     }
 
-    /// One iteration of `st`'s run; `false` once the run has ended (its outcome set).
+    /// One iteration of `st`'s run on the chain loop; `false` once the run has ended (its
+    /// outcome set).
     #[inline(always)]
-    fn step(&self, t: &Target, st: &mut RunState, opts: &IterativeOptions) -> bool {
-        let run = &mut st.run;
-        if run.iterations >= opts.max_iterations {
-            st.active = false;
+    fn chain_step(&self, t: &Target, st: &mut RunState, opts: &IterativeOptions) -> bool {
+        if !st.begin(opts) {
             return false;
         }
-        let iteration = run.iterations + 1;
-        let z = match self.forearm_z(&st.w, run.branch, &mut st.x) {
+        let iteration = st.run.iterations + 1;
+        let z = match self.chain_forearm_z(&st.w, st.run.branch, &mut st.x) {
             Ok(z) => z,
-            Err(e) => {
-                run.outcome = e.at(iteration);
-                st.active = false;
-                st.failed = true;
-                return false;
-            }
+            Err(e) => return st.fail(e.at(iteration)),
         };
         let v = [z[0] + t.y[0], z[1] + t.y[1], z[2] + t.y[2]];
         let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
-        // Also catches NaN.
-        if 0.5 * n < DUJ_SINGULAR_C5C6 || n.is_nan() {
-            run.outcome = RunOutcome::Singular { iteration };
-            st.active = false;
-            st.failed = true;
-            return false;
-        }
         let k = st.sl / n;
         let next = [t.p[0] - k * v[0], t.p[1] - k * v[1], t.p[2] - k * v[2]];
         let d = [next[0] - st.w[0], next[1] - st.w[1], next[2] - st.w[2]];
         let cpe = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-        run.iterations = iteration;
-        run.cpe = cpe;
-        if cpe < opts.tolerance {
-            run.outcome = RunOutcome::Converged;
-            st.active = false;
-            return false;
+        let going = st.advance(iteration, n, cpe, opts);
+        if going {
+            st.w = next;
         }
-        if iteration == 1 {
-            st.first = cpe;
-        } else {
-            st.growth = if cpe > st.prev { st.growth + 1 } else { 0 };
-            st.slow = if cpe > opts.stagnation_ratio * st.prev {
-                st.slow + 1
-            } else {
-                0
-            };
-            if st.growth >= opts.divergence_window || cpe > 100.0 * st.first.max(opts.tolerance) {
-                run.outcome = RunOutcome::Diverged;
-                st.active = false;
-                st.failed = true;
-                return false;
-            }
-            if st.slow >= opts.stagnation_window {
-                run.outcome = RunOutcome::Stagnated;
-                st.active = false;
-                st.failed = true;
-                return false;
-            }
-        }
-        st.prev = cpe;
-        st.w = next;
-        true
+        going
     }
 
     /// The ended run of `st`: the arm and wrist twins where it converged.
@@ -583,59 +559,31 @@ impl<'a> PreparedIteration<'a> {
         run
     }
 
-    /// ẑ_F for arm branch `branch` placing the forearm origin at `w` (loop frame); writes
-    /// the articulated `(c1, s1, K3, cψ, sψ)` (or the chain's three joint values) into `x`.
+    /// The chain loop's ẑ_F for arm branch `branch` placing the forearm origin at `w` (base
+    /// frame); writes the branch's three joint values into `x`.
     #[inline]
-    fn forearm_z(&self, w: &[f64; 3], branch: usize, x: &mut [f64; 5]) -> Result<[f64; 3], Fail> {
-        match self.parts.kind {
-            Loop::Articulated {
-                l1, c0, inv_2l3, ..
-            } => {
-                // Plain sqrt instead of hypot: robot-sized coordinates cannot overflow, and an
-                // infinite one ends the run as unreachable below (NaN comparisons are false).
-                let rho = (w[0] * w[0] + w[1] * w[1]).sqrt();
-                if rho < AXIS_TOLERANCE || rho.is_nan() {
-                    return Err(Fail::Singular);
-                }
-                let sh = if branch >> 1 == 0 { 1.0 } else { -1.0 };
-                let inv_rho = sh / rho;
-                let (c1, s1) = (w[0] * inv_rho, w[1] * inv_rho);
-                let k3 = sh * rho - l1;
-                let d2 = k3 * k3 + w[2] * w[2];
-                let d = d2.sqrt();
-                let m = (d2 + c0) * inv_2l3;
-                if !(d >= AXIS_TOLERANCE && m.abs() <= d * (1.0 + REACH_TOLERANCE)) {
-                    return Err(Fail::Unreachable);
-                }
-                let inv_d = 1.0 / d;
-                let cd = (m * inv_d).clamp(-1.0, 1.0);
-                let sd = if branch & 1 == 0 { 1.0 } else { -1.0 } * (1.0 - cd * cd).max(0.0).sqrt();
-                let (cb, sb) = (k3 * inv_d, w[2] * inv_d);
-                // ψ = β ± δ.
-                let cp = cb * cd - sb * sd;
-                let sp = sb * cd + cb * sd;
-                *x = [c1, s1, k3, cp, sp];
-                Ok([c1 * cp, s1 * cp, sp])
-            }
-            Loop::Chain => {
-                let p = Vector3::new(w[0], w[1], w[2]);
-                let joints = self
-                    .parts
-                    .arm
-                    .solve_branch(&p, branch)
-                    .map_err(|e| match e {
-                        IkError::Singular(_) => Fail::Singular,
-                        _ => Fail::Unreachable,
-                    })?;
-                *x = [joints[0], joints[1], joints[2], 0.0, 0.0];
-                let mut q = [0.0; 6];
-                for k in 0..3 {
-                    q[self.parts.arm_joints[k]] = joints[k];
-                }
-                let t_f = self.robot.forearm_unchecked(&q).ok_or(Fail::Singular)?;
-                Ok([t_f[(0, 2)], t_f[(1, 2)], t_f[(2, 2)]])
-            }
+    fn chain_forearm_z(
+        &self,
+        w: &[f64; 3],
+        branch: usize,
+        x: &mut [f64; 5],
+    ) -> Result<[f64; 3], Fail> {
+        let p = Vector3::new(w[0], w[1], w[2]);
+        let joints = self
+            .parts
+            .arm
+            .solve_branch(&p, branch)
+            .map_err(|e| match e {
+                IkError::Singular(_) => Fail::Singular,
+                _ => Fail::Unreachable,
+            })?;
+        *x = [joints[0], joints[1], joints[2], 0.0, 0.0];
+        let mut q = [0.0; 6];
+        for k in 0..3 {
+            q[self.parts.arm_joints[k]] = joints[k];
         }
+        let t_f = self.robot.forearm_unchecked(&q).ok_or(Fail::Singular)?;
+        Ok([t_f[(0, 2)], t_f[(1, 2)], t_f[(2, 2)]])
     }
 
     /// Arm joints of the converged run and the class's two wrist twins.
@@ -720,6 +668,72 @@ struct RunState {
 }
 
 impl RunState {
+    /// The articulated shoulder sign of the run's arm branch (`±|W_h|`).
+    fn shoulder(&self) -> f64 {
+        if self.run.branch >> 1 == 0 { 1.0 } else { -1.0 }
+    }
+
+    /// The articulated elbow sign of the run's arm branch (`ψ = β ± δ`).
+    fn elbow(&self) -> f64 {
+        if self.run.branch & 1 == 0 { 1.0 } else { -1.0 }
+    }
+
+    /// Whether the run may do another iteration; ends it at the iteration cap.
+    #[inline(always)]
+    fn begin(&mut self, opts: &IterativeOptions) -> bool {
+        if self.run.iterations >= opts.max_iterations {
+            self.active = false;
+            return false;
+        }
+        true
+    }
+
+    /// Ends the run by a failure; `false`.
+    #[inline(always)]
+    fn fail(&mut self, outcome: RunOutcome) -> bool {
+        self.run.outcome = outcome;
+        self.active = false;
+        self.failed = true;
+        false
+    }
+
+    /// Records iteration `iteration`'s evaluation (`n = |ẑ_F + ŷ|` and CPE) and applies the stopping tests of [`IterativeOptions`]; `true` if the run goes on
+    /// (the caller then moves its forearm origin to `next`).
+    #[inline(always)]
+    fn advance(&mut self, iteration: usize, n: f64, cpe: f64, opts: &IterativeOptions) -> bool {
+        // Also catches NaN.
+        if 0.5 * n < DUJ_SINGULAR_C5C6 || n.is_nan() {
+            return self.fail(RunOutcome::Singular { iteration });
+        }
+        let run = &mut self.run;
+        run.iterations = iteration;
+        run.cpe = cpe;
+        if cpe < opts.tolerance {
+            run.outcome = RunOutcome::Converged;
+            self.active = false;
+            return false;
+        }
+        if iteration == 1 {
+            self.first = cpe;
+        } else {
+            self.growth = if cpe > self.prev { self.growth + 1 } else { 0 };
+            self.slow = if cpe > opts.stagnation_ratio * self.prev {
+                self.slow + 1
+            } else {
+                0
+            };
+            if self.growth >= opts.divergence_window || cpe > 100.0 * self.first.max(opts.tolerance)
+            {
+                return self.fail(RunOutcome::Diverged);
+            }
+            if self.slow >= opts.stagnation_window {
+                return self.fail(RunOutcome::Stagnated);
+            }
+        }
+        self.prev = cpe;
+        true
+    }
+
     fn new(t: &Target, branch: usize, class: OffsetClass, l: f64) -> RunState {
         RunState {
             run: Run {

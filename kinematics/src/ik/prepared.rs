@@ -1040,22 +1040,37 @@ impl<'a> PreparedSolver<'a> {
     /// does not apply (then [`PreparedSolver::solve_all`] decides). `seed` must have been
     /// checked ([`Kinematics::check_joints`]).
     pub(crate) fn nearest_certified(&self, valid: &ValidPose, seed: &[f64]) -> Option<Solution> {
-        let robot = self.iteration.robot;
-        let pose = &valid.matrix();
-        if self.widens {
-            return None;
-        }
         let cert = self.certified(valid).ok()??;
-        if !cert.all || cert.count == 0 {
+        self.nearest_of_runs(valid, seed, &cert)
+    }
+
+    /// [`PreparedSolver::nearest_certified`] on a certificate already computed for `valid`.
+    fn nearest_of_runs(
+        &self,
+        valid: &ValidPose,
+        seed: &[f64],
+        cert: &Certified,
+    ) -> Option<Solution> {
+        let set = self.certified_runs(valid, cert)?;
+        self.nearest_in(&valid.matrix(), &set, seed)
+    }
+
+    /// The runs of every contracting branch when `cert` settles every branch and they all
+    /// converged (then their solutions are every solution); `None` otherwise.
+    fn certified_runs(&self, valid: &ValidPose, cert: &Certified) -> Option<RunSet> {
+        if self.widens || !cert.all || cert.count == 0 {
             return None;
         }
-        let target = self.iteration.target(pose);
+        let target = self.iteration.target(&valid.matrix());
         let set = self
             .iteration
             .iterate_masked(&target, cert.mask, &self.opts);
-        if 2 * set.converged() != cert.count {
-            return None;
-        }
+        (2 * set.converged() == cert.count).then_some(set)
+    }
+
+    /// The FK-verified solution of `set` nearest to `seed`.
+    fn nearest_in(&self, pose: &Matrix4<f64>, set: &RunSet, seed: &[f64]) -> Option<Solution> {
+        let robot = self.iteration.robot;
         let mut best: Option<(&[f64; 6], usize, f64)> = None;
         for r in set.runs() {
             for q in &r.joints {
@@ -1066,7 +1081,69 @@ impl<'a> PreparedSolver<'a> {
             }
         }
         let (q, iterations, _) = best?;
-        let s = verify(robot, pose, q.to_vec(), iterations, Method::Iterative);
+        self.accepted(pose, q, iterations)
+    }
+
+    /// The driver's prepared nearest ([`crate::ik::solver::solve_nearest_with`] with default
+    /// options) on one certificate: the certified seed branch's solution if it lies within
+    /// `shortcut` of the seed ([`solutions::distance`]), else the nearest of the certified
+    /// runs ([`PreparedSolver::nearest_certified`]); `None` where neither applies. `seed` must
+    /// have been checked ([`Kinematics::check_joints`]).
+    ///
+    /// Which runs are done first only changes the cost, not the answer (a run gives the same
+    /// bits alone or with the others): a seed whose own pose is near the target (a controller
+    /// tracking a path) has its branch run alone first; any other seed (the zero seed of the
+    /// command line) has every certified run done at once, its branch's among them.
+    pub(crate) fn nearest_with_shortcut(
+        &self,
+        valid: &ValidPose,
+        seed: &[f64],
+        shortcut: f64,
+    ) -> Option<Solution> {
+        let cert = self.certified(valid).ok()??;
+        if !self.tracking(valid, seed)
+            && let Some(set) = self.certified_runs(valid, &cert)
+        {
+            let pose = &valid.matrix();
+            if let Some((branch, class)) = self.seed_branch(seed)
+                && let Some(run) = set
+                    .runs()
+                    .iter()
+                    .find(|r| r.branch == branch && r.class == class)
+                && let Some(s) = self.seed_twin(pose, run, seed)
+                && solutions::distance(self.iteration.robot, &s.joints, seed) <= shortcut
+            {
+                return Some(s);
+            }
+            return self.nearest_in(pose, &set, seed);
+        }
+        if let Some(s) = self.seed_run(valid, seed, &cert)
+            && solutions::distance(self.iteration.robot, &s.joints, seed) <= shortcut
+        {
+            return Some(s);
+        }
+        self.nearest_of_runs(valid, seed, &cert)
+    }
+
+    /// Whether `seed`'s own pose is within [`TRACKING_POSITION`] and [`TRACKING_ROTATION`]
+    /// of the target: then a solution within the driver's shortcut distance on the seed's
+    /// branch is likely (only a cost heuristic).
+    fn tracking(&self, valid: &ValidPose, seed: &[f64]) -> bool {
+        let t = self.iteration.robot.fk_unchecked(seed);
+        let target = valid.matrix();
+        (translation(&t) - translation(&target)).norm() <= TRACKING_POSITION
+            && (rotation(&t) - rotation(&target)).amax() <= TRACKING_ROTATION
+    }
+
+    /// The FK-verified solution `q` of a run, if it passes the acceptance tolerance.
+    fn accepted(&self, pose: &Matrix4<f64>, q: &[f64; 6], iterations: usize) -> Option<Solution> {
+        let s = verify(
+            self.iteration.robot,
+            pose,
+            q.to_vec(),
+            iterations,
+            Method::Iterative,
+        );
         (s.position_error <= self.opts.accept_tolerance
             && s.orientation_error <= self.opts.accept_tolerance)
             .then_some(s)
@@ -1088,11 +1165,34 @@ impl<'a> PreparedSolver<'a> {
         pose: &Matrix4<f64>,
         seed: &[f64],
     ) -> Result<Option<Solution>, IkError> {
-        let robot = self.iteration.robot;
         let valid = ValidPose::new(pose)?;
-        robot.check_joints(seed)?;
-        let Loop::Articulated { l1, l2, l3, .. } = self.iteration.parts.kind else {
+        self.iteration.robot.check_joints(seed)?;
+        if self.seed_branch(seed).is_none() {
             return Ok(None);
+        }
+        let Some(statuses) = self.complete.articulated_certificate_valid(&valid)? else {
+            return Ok(None);
+        };
+        let mut cert = Certified {
+            mask: 0,
+            known: [false; 4],
+            count: 0,
+            all: false,
+        };
+        for (b, s) in statuses.iter().enumerate() {
+            if matches!(s, BranchStatus::Contracting { .. }) {
+                cert.mask |= 0b11 << (2 * b);
+            }
+        }
+        Ok(self.seed_run(&valid, seed, &cert))
+    }
+
+    /// The articulated (arm branch, offset class) of `seed` (see
+    /// [`PreparedSolver::on_seed_branch`]); `None` for another arm or a seed whose forearm
+    /// origin is on the first axis.
+    fn seed_branch(&self, seed: &[f64]) -> Option<(usize, OffsetClass)> {
+        let Loop::Articulated { l1, l2, l3, .. } = self.iteration.parts.kind else {
+            return None;
         };
         let it = &self.iteration;
         let x: [f64; 3] =
@@ -1105,7 +1205,7 @@ impl<'a> PreparedSolver<'a> {
         );
         let c5c6 = t5.cos() * t6.cos();
         if reach == 0.0 || !(reach.is_finite() && s3.is_finite() && c5c6.is_finite()) {
-            return Ok(None);
+            return None;
         }
         // On an elbow or offset-class boundary (sin θ3 = 0, c5 c6 = 0) the seed is in the
         // closure of both branches; take the `+` one, as the closed forms do there.
@@ -1115,16 +1215,28 @@ impl<'a> PreparedSolver<'a> {
         } else {
             OffsetClass::Reversed
         };
-        let Some(statuses) = self.complete.articulated_certificate_valid(&valid)? else {
-            return Ok(None);
-        };
-        if !matches!(statuses[branch], BranchStatus::Contracting { .. }) {
-            return Ok(None);
+        Some((branch, class))
+    }
+
+    /// [`PreparedSolver::on_seed_branch`] on a certificate already computed for `valid`: the
+    /// seed's branch must be contracting in `cert` (its mask bits set).
+    fn seed_run(&self, valid: &ValidPose, seed: &[f64], cert: &Certified) -> Option<Solution> {
+        let (branch, class) = self.seed_branch(seed)?;
+        if cert.mask & (0b11 << (2 * branch)) == 0 {
+            return None;
         }
+        let pose = &valid.matrix();
+        let it = &self.iteration;
         let run = it.run_on(&it.target(pose), branch, class, &self.opts);
+        self.seed_twin(pose, &run, seed)
+    }
+
+    /// The FK-verified nearer (to `seed`) of a converged run's two wrist twins.
+    fn seed_twin(&self, pose: &Matrix4<f64>, run: &Run, seed: &[f64]) -> Option<Solution> {
         if run.outcome != RunOutcome::Converged {
-            return Ok(None);
+            return None;
         }
+        let robot = self.iteration.robot;
         let [a, b] = &run.joints;
         let q = if solutions::seed_distance(robot, a, seed)
             <= solutions::seed_distance(robot, b, seed)
@@ -1133,10 +1245,7 @@ impl<'a> PreparedSolver<'a> {
         } else {
             b
         };
-        let s = verify(robot, pose, q.to_vec(), run.iterations, Method::Iterative);
-        Ok((s.position_error <= self.opts.accept_tolerance
-            && s.orientation_error <= self.opts.accept_tolerance)
-            .then_some(s))
+        self.accepted(pose, q, run.iterations)
     }
 
     /// The solution nearest to `seed` ([`solutions::seed_distance`]), as
@@ -1177,6 +1286,15 @@ impl<'a> PreparedSolver<'a> {
         }
     }
 }
+
+/// A seed whose forward kinematics lies within this distance (metres) of the target, and
+/// within [`TRACKING_ROTATION`] in orientation, is taken to be tracking the target
+/// ([`PreparedSolver::nearest_with_shortcut`]: its branch is run first). A joint-space
+/// shortcut of 0.1 moves the hand of a 2 m arm by at most about 0.2 m.
+const TRACKING_POSITION: f64 = 0.5;
+
+/// The orientation part of the tracking test: the largest rotation-matrix entry difference.
+const TRACKING_ROTATION: f64 = 0.5;
 
 /// Some revolute joint's limits span a full turn or more.
 fn widens(robot: &dyn Kinematics) -> bool {

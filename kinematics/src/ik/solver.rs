@@ -301,12 +301,7 @@ pub fn solve_nearest_with(
         && *opts == SolveOptions::default()
         && let Ok(prepared) = PreparedSolver::for_robot(robot)
     {
-        if let Some(s) = prepared.on_seed_branch(pose, seed)?
-            && solutions::distance(robot, &s.joints, seed) <= NEAREST_SHORTCUT
-        {
-            return Ok(s);
-        }
-        if let Some(s) = prepared.nearest_certified(&valid, seed) {
+        if let Some(s) = prepared.nearest_with_shortcut(&valid, seed, NEAREST_SHORTCUT) {
             return Ok(s);
         }
     }

@@ -300,10 +300,9 @@ pub fn solve_nearest_with(
     if iterative
         && *opts == SolveOptions::default()
         && let Ok(prepared) = PreparedSolver::for_robot(robot)
+        && let Some(s) = prepared.nearest_with_shortcut(&valid, seed, NEAREST_SHORTCUT)
     {
-        if let Some(s) = prepared.nearest_with_shortcut(&valid, seed, NEAREST_SHORTCUT) {
-            return Ok(s);
-        }
+        return Ok(s);
     }
     if iterative && let Some(branch) = solutions::branch_of(robot, seed) {
         let geometry = iterative::geometry(robot)?;

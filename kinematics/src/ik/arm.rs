@@ -116,38 +116,84 @@ pub fn articulated(
     l3: f64,
     branch: usize,
 ) -> Result<[f64; 3], IkError> {
-    check_point(p)?;
+    let (mut t1, k3, d, m) = match articulated_reach(p, l1, l2, l3, branch) {
+        Ok(r) => r,
+        Err(Failure::NonFinite(row, value)) => {
+            return Err(IkError::NonFinitePose { row, col: 3, value });
+        }
+        Err(Failure::BadBranch) => return Err(bad_branch("articulated", branch, 4)),
+        Err(Failure::OnAxis(rho)) => {
+            return Err(IkError::Singular(format!(
+                "articulated arm: forearm origin on joint 1's axis ({rho:.3e} m from it), θ1 undefined"
+            )));
+        }
+        Err(Failure::OutOfReach(m, d)) => {
+            return Err(unreachable(format!(
+                "articulated arm branch {branch}: |M| = {:.6} m > sqrt(K3² + P_Z²) = {d:.6} m",
+                m.abs()
+            )));
+        }
+    };
+    if branch >> 1 != 0 {
+        t1 += std::f64::consts::PI;
+    }
+    let pz = p.z;
+    let c = (m / d).clamp(-1.0, 1.0).acos();
+    let t23 = pz.atan2(k3) + if branch & 1 == 0 { c } else { -c };
+    let (s23, c23) = t23.sin_cos();
+    let t2 = (pz - l3 * s23).atan2(k3 - l3 * c23);
+    Ok([wrap_angle(t1), wrap_angle(t2), wrap_angle(t23 - t2)])
+}
+
+/// Why an arm evaluation failed, without the message (cheap to build: the reach tests of the
+/// iterative method's restarts build no error).
+#[derive(Clone, Copy, Debug)]
+enum Failure {
+    /// Entry `row` of the point is not finite.
+    NonFinite(usize, f64),
+    /// No such branch.
+    BadBranch,
+    /// The point is this far (metres) from the first joint axis, below [`AXIS_TOLERANCE`].
+    OnAxis(f64),
+    /// `|M| > D` (metres): out of the branch's reach.
+    OutOfReach(f64, f64),
+}
+
+/// The articulated arm's tests of [`articulated`], and what its solution goes on from:
+/// `(atan2(P_Y, P_X), K3, D = hypot(K3, P_Z), M)`.
+fn articulated_reach(
+    p: &Vector3<f64>,
+    l1: f64,
+    l2: f64,
+    l3: f64,
+    branch: usize,
+) -> Result<(f64, f64, f64, f64), Failure> {
+    for (row, &value) in p.iter().enumerate() {
+        if !value.is_finite() {
+            return Err(Failure::NonFinite(row, value));
+        }
+    }
     if branch >= 4 {
-        return Err(bad_branch("articulated", branch, 4));
+        return Err(Failure::BadBranch);
     }
     let rho = p.x.hypot(p.y);
     if rho < AXIS_TOLERANCE {
-        return Err(IkError::Singular(format!(
-            "articulated arm: forearm origin on joint 1's axis ({rho:.3e} m from it), θ1 undefined"
-        )));
+        return Err(Failure::OnAxis(rho));
     }
-    let mut t1 = p.y.atan2(p.x);
+    let t1 = p.y.atan2(p.x);
     // K3 = P_X c1 + P_Y s1 − L1 = ±ρ − L1.
     let k3 = if branch >> 1 == 0 {
         rho - l1
     } else {
-        t1 += std::f64::consts::PI;
         -rho - l1
     };
     let pz = p.z;
     let d = k3.hypot(pz);
     let m = (k3 * k3 + pz * pz + l3 * l3 - l2 * l2) / (2.0 * l3);
     if d < AXIS_TOLERANCE || m.abs() > d * (1.0 + REACH_TOLERANCE) {
-        return Err(unreachable(format!(
-            "articulated arm branch {branch}: |M| = {:.6} m > sqrt(K3² + P_Z²) = {d:.6} m",
-            m.abs()
-        )));
+        return Err(Failure::OutOfReach(m, d));
     }
-    let c = (m / d).clamp(-1.0, 1.0).acos();
-    let t23 = pz.atan2(k3) + if branch & 1 == 0 { c } else { -c };
-    let (s23, c23) = t23.sin_cos();
-    let t2 = (pz - l3 * s23).atan2(k3 - l3 * c23);
-    Ok([wrap_angle(t1), wrap_angle(t2), wrap_angle(t23 - t2)])
+    Ok((t1, k3, d, m))
 }
 
 /// Craig's PUMA 560 arm (modified DH: rows `(0, 0, θ1, 0)`, `(−90°, 0, θ2, 0)`,
@@ -343,6 +389,17 @@ impl ArmGeometry {
         Ok(out)
     }
 
+    /// Whether [`ArmGeometry::solve_branch`] succeeds for `p_f` and `branch`, answered
+    /// without building its error (the articulated arm's tests alone; the other arms solve).
+    pub fn reaches(&self, p_f: &Vector3<f64>, branch: usize) -> bool {
+        match (self.structure.solver, self.structure.lengths) {
+            (ArmSolver::Articulated, ArmLengths::Articulated { l1, l2, l3 }) => {
+                articulated_reach(&self.to_frame0(p_f), l1, l2, l3, branch).is_ok()
+            }
+            _ => self.solve_branch(p_f, branch).is_ok(),
+        }
+    }
+
     /// Every reachable branch for the forearm origin `p_f` (robot base frame), in branch
     /// order. Errors: [`IkError::Singular`] if the arm is singular there, otherwise
     /// [`IkError::Unreachable`] if no branch reaches it.
@@ -381,6 +438,44 @@ mod tests {
     use super::*;
     use crate::ik::types::translation;
     use crate::test_support::{lcg, robot};
+
+    /// `reaches` is `solve_branch(..).is_ok()` on points inside, outside and on the axis of
+    /// every arm's reach, for every branch index (also one past the last).
+    #[test]
+    fn reaches_agrees_with_solve_branch() {
+        for name in [
+            "articulated-duj",
+            "cylindrical1-duj",
+            "spherical-duj",
+            "puma560",
+        ] {
+            let robot = robot(name);
+            let arm = ArmGeometry::from_robot(&robot).unwrap();
+            let mut s = 7;
+            let (mut yes, mut no) = (0, 0);
+            for k in 0..2000 {
+                let scale = [0.3, 1.0, 2.5, 4.0][k % 4];
+                let mut p = Vector3::new(
+                    scale * lcg(&mut s),
+                    scale * lcg(&mut s),
+                    scale * lcg(&mut s),
+                );
+                if k % 97 == 0 {
+                    p.x = 0.0;
+                    p.y = 0.0;
+                }
+                if k % 331 == 0 {
+                    p.z = f64::NAN;
+                }
+                for branch in 0..=arm.branch_count() {
+                    let ok = arm.solve_branch(&p, branch).is_ok();
+                    assert_eq!(arm.reaches(&p, branch), ok, "{name} {p:?} branch {branch}");
+                    if ok { yes += 1 } else { no += 1 }
+                }
+            }
+            assert!(yes > 100 && no > 100, "{name}: {yes} reached, {no} not");
+        }
+    }
 
     /// For random arm configurations: every branch reaches the same forearm origin through
     /// the interpreter's forearm chain, and the generating configuration is one of them.

@@ -95,6 +95,11 @@ pub trait ArmInverse {
     fn solve_branch(&self, p_f: &Vector3<f64>, branch: usize) -> Result<[f64; 3], IkError>;
     /// Joint-vector indices of the arm joints.
     fn joints(&self) -> [usize; 3];
+    /// Whether [`ArmInverse::solve_branch`] succeeds for `p_f` and `branch` (an
+    /// implementation may answer without building the error).
+    fn reaches(&self, p_f: &Vector3<f64>, branch: usize) -> bool {
+        self.solve_branch(p_f, branch).is_ok()
+    }
 }
 
 impl ArmInverse for ArmGeometry {
@@ -106,6 +111,9 @@ impl ArmInverse for ArmGeometry {
     }
     fn joints(&self) -> [usize; 3] {
         ArmGeometry::joints(self)
+    }
+    fn reaches(&self, p_f: &Vector3<f64>, branch: usize) -> bool {
+        ArmGeometry::reaches(self, p_f, branch)
     }
 }
 
@@ -469,7 +477,7 @@ fn warm_restarts<A, W>(
             if runs >= MAX_RESTARTS {
                 break;
             }
-            if arm.solve_branch(&p_f0, branch).is_err() {
+            if !arm.reaches(&p_f0, branch) {
                 continue;
             }
             runs += 1;

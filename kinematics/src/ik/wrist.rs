@@ -85,6 +85,7 @@ pub fn duj_c5c6(f_r_h: &Matrix3<f64>) -> f64 {
 ///
 /// Errors: [`IkError::Singular`] if `|c5 c6| <` [`DUJ_SINGULAR_C5C6`] (or the input is not
 /// finite). The input is assumed to be a rotation: callers validate poses first.
+#[inline]
 pub fn duj_offset_direction(f_r_h: &Matrix3<f64>) -> Result<Vector3<f64>, IkError> {
     let v = Vector3::new(f_r_h[(0, 1)], f_r_h[(1, 1)], f_r_h[(2, 1)] + 1.0);
     let n = v.norm();
@@ -104,6 +105,7 @@ pub fn duj_offset_direction(f_r_h: &Matrix3<f64>) -> Result<Vector3<f64>, IkErro
 /// `u·(c4, s4, 0) = s6`), algebraically equal to the ERRATA's `atan2(r23 − r11, r13 + r21)`
 /// but accurate to `ε / (c5 c6)` instead of `ε / (c5 c6)²` near the wrist singularity (at
 /// 1e-4 rad from θ6 = 90°: 1e-12 rad instead of 1.5e-9). Errors as [`duj_offset_direction`].
+#[inline]
 pub fn duj_principal(f_r_h: &Matrix3<f64>) -> Result<[f64; 3], IkError> {
     let u = duj_offset_direction(f_r_h)?;
     let rz = Vector3::new(f_r_h[(0, 2)], f_r_h[(1, 2)], f_r_h[(2, 2)]);

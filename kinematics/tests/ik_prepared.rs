@@ -103,6 +103,59 @@ fn prepared_iteration_follows_the_iterative_method() {
     }
 }
 
+/// `iterative::iterate` (bisector form) runs its fixed-point phase on the prepared lanes and
+/// its Newton tail itself; `iterative::iterate_with` on the same arm and wrist runs all of it
+/// itself. Their traces must agree: outcomes (with the same failure reasons), iteration and
+/// Newton-step counts, CPE sequences to round-off, restarts and solutions.
+#[test]
+fn iterate_led_by_the_prepared_loop_is_the_free_iteration() {
+    let generated = &robots::ArticulatedDuj;
+    let interpreted = robot("articulated-duj");
+    let pure = IterativeOptions {
+        newton_threshold: None,
+        ..IterativeOptions::default()
+    };
+    let mut compared = 0;
+    for robot in [generated as &dyn Kinematics, &interpreted] {
+        let arm = kinematics::ik::arm::ArmGeometry::from_robot(robot).unwrap();
+        let wrist = kinematics::ik::wrist::WristGeometry::from_robot(robot).unwrap();
+        for opts in [IterativeOptions::default(), pure] {
+            for pose in poses(robot, 200, 31) {
+                let led = iterative::iterate(robot, &pose, &opts).unwrap();
+                let own = iterative::iterate_with(robot, &arm, &wrist, &pose, &opts).unwrap();
+                assert_eq!(led.traces.len(), own.traces.len());
+                for (a, b) in led.traces.iter().zip(&own.traces) {
+                    assert_eq!((a.branch, a.class), (b.branch, b.class));
+                    // Round-off may move a run that ends slowly across a threshold; every
+                    // other run must be the same run.
+                    if a.iterations() > 20 || b.iterations() > 20 {
+                        continue;
+                    }
+                    compared += 1;
+                    assert_eq!(a.outcome, b.outcome, "{pose}");
+                    assert_eq!(a.iterations(), b.iterations(), "{:?} vs {:?}", a.cpe, b.cpe);
+                    assert_eq!(a.newton_steps, b.newton_steps);
+                    assert_eq!(a.warm_start, b.warm_start);
+                    for (x, y) in a.cpe.iter().zip(&b.cpe) {
+                        assert!(
+                            (x - y).abs() < 1e-12 + 1e-8 * y,
+                            "{:?} vs {:?}",
+                            a.cpe,
+                            b.cpe
+                        );
+                    }
+                    assert_eq!(a.solutions.len(), b.solutions.len());
+                    for (x, y) in a.solutions.iter().zip(&b.solutions) {
+                        assert!(max_diff(robot, &x.joints, &y.joints) < 1e-9);
+                    }
+                    assert_eq!(a.last_joints.is_some(), b.last_joints.is_some());
+                }
+            }
+        }
+    }
+    assert!(compared > 5000, "only {compared} runs compared");
+}
+
 /// The runs of one `iterate` call are evaluated together as lanes (eight, then narrower as
 /// runs end); each must be exactly the run done alone (`run`, one lane), bit for bit, also
 /// when runs end by the iteration cap, stagnation or unreachability.

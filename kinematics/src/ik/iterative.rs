@@ -30,8 +30,9 @@
 //! Once CPE is below [`IterativeOptions::newton_threshold`], the remaining steps are Newton
 //! steps on the three position residuals with the orientation constraint exact: solve
 //! `J Δq = [e; 0]` with the robot's 6×6 Jacobian at the current joints (`e` the position
-//! residual, zero angular velocity), move the arm joints by their part of `Δq`, and re-solve
-//! the wrist in closed form. That is Newton's method on `g(x) = p_hand(x) − B_P_last` for the
+//! residual, zero angular velocity; the arm part by the Schur complement of the wrist's
+//! angular 3×3 block, the full LU where that block is ill-conditioned), move the arm joints
+//! by their part of `Δq`, and re-solve the wrist in closed form. That is Newton's method on `g(x) = p_hand(x) − B_P_last` for the
 //! arm variables `x`, with `∂g/∂x` the Schur complement of the wrist's rotational block; it
 //! converges quadratically. A Newton step that does not decrease CPE is discarded and the
 //! branch continues by fixed-point steps.
@@ -56,6 +57,18 @@
 //! need no tail: their forearm z axis is constant, so by the bisector identity the second
 //! iteration is exact (that is why they have closed forms).
 //!
+//! # The articulated arm's fixed-point phase
+//! [`iterate`] (the robot's own `[ik]` arm and wrist, [`OffsetMode::Bisector`]) on an
+//! articulated offset-DUJ robot runs the fixed-point steps of every (branch, class) on the
+//! prepared trig-free loop ([`crate::ik::prepared`], all runs evaluated together as lanes)
+//! until each run ends or its CPE falls below the Newton threshold, then goes on from there
+//! with this module's own steps (the Newton tail, the stopping tests, the restarts, the FK
+//! checks). It is the same iteration: the hand-over state is re-evaluated through the robot's
+//! forearm chain and must reproduce the loop's last CPE, failures carry this module's own
+//! reasons, and a test compares every trace with [`iterate_with`] on the same arm and wrist
+//! (which runs every step here). [`OffsetMode::WristAngles`] (the paper's as printed, used by
+//! the paper report) and other arms run every step here.
+//!
 //! # Failure detection
 //! A branch ends, reported in its [`BranchTrace`], when the arm branch becomes unreachable
 //! ([`BranchOutcome::Unreachable`], also when the zero-offset guess itself is out of reach),
@@ -77,9 +90,11 @@
 
 use std::borrow::Cow;
 
-use nalgebra::{Matrix3, Matrix4, Matrix6, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix4, Vector3};
 
 use crate::ik::arm::ArmGeometry;
+use crate::ik::general6r::eigen::Lu;
+use crate::ik::prepared::{Leading, PreparedIteration, RunOutcome};
 use crate::ik::types::{
     IkError, Method, Solution, ValidPose, rotation, rotation_angle_between, translation, verify,
 };
@@ -134,6 +149,15 @@ pub trait WristInverse {
         f_r_last: &Matrix3<f64>,
         class: OffsetClass,
     ) -> Result<Vec<WristSolution>, IkError>;
+    /// The first of [`WristInverse::solve_class`]'s solutions, if any (an implementation may
+    /// answer without building the others).
+    fn first_of_class(
+        &self,
+        f_r_last: &Matrix3<f64>,
+        class: OffsetClass,
+    ) -> Result<Option<[f64; 3]>, IkError> {
+        Ok(self.solve_class(f_r_last, class)?.first().map(|s| s.angles))
+    }
     /// Joint-vector indices of the wrist joints.
     fn joints(&self) -> [usize; 3];
 }
@@ -158,6 +182,13 @@ impl WristInverse for WristGeometry {
     }
     fn joints(&self) -> [usize; 3] {
         WristGeometry::joints(self)
+    }
+    fn first_of_class(
+        &self,
+        f_r_last: &Matrix3<f64>,
+        class: OffsetClass,
+    ) -> Result<Option<[f64; 3]>, IkError> {
+        WristGeometry::first_of_class(self, f_r_last, class)
     }
 }
 
@@ -321,9 +352,7 @@ pub fn iterate(
     pose: &Matrix4<f64>,
     opts: &IterativeOptions,
 ) -> Result<IterativeResult, IkError> {
-    let geometry = geometry(robot)?;
-    let (arm, wrist) = &*geometry;
-    iterate_with(robot, arm, wrist, pose, opts)
+    iterate_valid(robot, &ValidPose::new(pose)?, opts)
 }
 
 /// [`iterate`] for a pose checked once at the boundary ([`ValidPose`]).
@@ -334,6 +363,38 @@ pub(crate) fn iterate_valid(
 ) -> Result<IterativeResult, IkError> {
     let geometry = geometry(robot)?;
     let (arm, wrist) = &*geometry;
+    if opts.offset_mode == OffsetMode::Bisector
+        && let Ok(prepared) = PreparedIteration::for_robot(robot)
+    {
+        check_options(opts)?;
+        let pose = valid.matrix();
+        let switch = opts.newton_threshold.unwrap_or(0.0);
+        if let Some(leads) = prepared.leading(&pose, opts, switch) {
+            let ctx = Run {
+                robot,
+                arm,
+                wrist,
+                pose: &pose,
+                opts,
+            };
+            let mut traces = Vec::with_capacity(arm.branch_count() * wrist.classes().len());
+            for branch in 0..arm.branch_count() {
+                for &class in wrist.classes() {
+                    let lead = leads
+                        .iter()
+                        .find(|l| l.branch == branch && l.class == class);
+                    traces.push(match lead.and_then(|l| ctx.resume(l)) {
+                        Some(t) => t,
+                        None => run_branch(robot, arm, wrist, &pose, branch, class, opts),
+                    });
+                }
+            }
+            if opts.warm_start {
+                warm_restarts(robot, arm, wrist, &pose, opts, &mut traces);
+            }
+            return Ok(IterativeResult { traces });
+        }
+    }
     iterate_with_valid(robot, arm, wrist, valid, opts)
 }
 
@@ -613,6 +674,23 @@ fn set_wrist<W: WristInverse + ?Sized>(
     Ok(sols)
 }
 
+/// Writes the class's first wrist solution for the current forearm into `q` (as
+/// [`set_wrist`], without the others).
+fn set_first_wrist<W: WristInverse + ?Sized>(
+    wrist: &W,
+    q: &mut [f64],
+    r_f: &Matrix3<f64>,
+    r_target: &Matrix3<f64>,
+    class: OffsetClass,
+) -> Result<(), IkError> {
+    if let Some(angles) = wrist.first_of_class(&(r_f.transpose() * r_target), class)? {
+        for (&j, &v) in wrist.joints().iter().zip(&angles) {
+            q[j] = v;
+        }
+    }
+    Ok(())
+}
+
 /// One Newton step on the arm variables: `J Δq = [e; 0]`, arm part only.
 fn newton_arm_step<A: ArmInverse + ?Sized>(
     robot: &dyn Kinematics,
@@ -625,16 +703,82 @@ fn newton_arm_step<A: ArmInverse + ?Sized>(
     }
     let mut buf = [0.0; 36];
     robot.jacobian_unchecked(q, &mut buf);
-    let j = Matrix6::from_column_slice(&buf);
-    let rhs = Vector6::new(e.x, e.y, e.z, 0.0, 0.0, 0.0);
-    let dq = j.lu().solve(&rhs)?;
     let joints = arm.joints();
+    let dq = arm_part_of_step(&buf, joints, e)?;
     let x = [
-        q[joints[0]] + dq[joints[0]],
-        q[joints[1]] + dq[joints[1]],
-        q[joints[2]] + dq[joints[2]],
+        q[joints[0]] + dq[0],
+        q[joints[1]] + dq[1],
+        q[joints[2]] + dq[2],
     ];
     x.iter().all(|v| v.is_finite()).then_some(x)
+}
+
+/// The arm joints' part of `J⁻¹ [e; 0]` for the 6×6 Jacobian `j` (column-major, rows
+/// `[v; ω]`) with arm columns `arm`: with the wrist columns `w`, `[e; 0] = [A B; C D] [Δa; Δw]`
+/// gives `Δw = −D⁻¹ C Δa` and `(A − B D⁻¹ C) Δa = e` (the Schur complement of the wrist's
+/// angular block), two 3×3 inverses by the adjugate. Where `D` or the complement is
+/// ill-conditioned ([`inverse3`]), the whole system by LU with partial pivoting.
+fn arm_part_of_step(j: &[f64; 36], arm: [usize; 3], e: &Vector3<f64>) -> Option<[f64; 3]> {
+    let mut wrist = [0usize; 3];
+    let mut n = 0;
+    for c in 0..6 {
+        if !arm.contains(&c) && n < 3 {
+            wrist[n] = c;
+            n += 1;
+        }
+    }
+    let at = |r: usize, c: usize| j[c * 6 + r];
+    let block = |r0: usize, cols: &[usize; 3]| -> [[f64; 3]; 3] {
+        std::array::from_fn(|r| std::array::from_fn(|k| at(r0 + r, cols[k])))
+    };
+    let (a, b, c, d) = (
+        block(0, &arm),
+        block(0, &wrist),
+        block(3, &arm),
+        block(3, &wrist),
+    );
+    let schur = inverse3(&d).and_then(|di| {
+        let x = mul3(&di, &c);
+        let bx = mul3(&b, &x);
+        let s: [[f64; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|k| a[r][k] - bx[r][k]));
+        inverse3(&s)
+    });
+    if let Some(si) = schur {
+        let e = [e.x, e.y, e.z];
+        return Some(std::array::from_fn(|r| {
+            si[r][0] * e[0] + si[r][1] * e[1] + si[r][2] * e[2]
+        }));
+    }
+    let rows: [[f64; 6]; 6] = std::array::from_fn(|r| std::array::from_fn(|c| at(r, c)));
+    let dq = Lu::<6>::new(rows)?.solve(&[e.x, e.y, e.z, 0.0, 0.0, 0.0]);
+    Some(arm.map(|k| dq[k]))
+}
+
+/// `m⁻¹` by the adjugate, if `|det m|` is at least `1e-8` of the product of `m`'s column
+/// norms (Hadamard's bound on `|det m|`: a scale-free test that `m` is far from singular).
+fn inverse3(m: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
+    let cof =
+        |r0: usize, r1: usize, c0: usize, c1: usize| m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0];
+    // adj[i][k] = cofactor of m[k][i].
+    let adj = [
+        [cof(1, 2, 1, 2), -cof(0, 2, 1, 2), cof(0, 1, 1, 2)],
+        [-cof(1, 2, 0, 2), cof(0, 2, 0, 2), -cof(0, 1, 0, 2)],
+        [cof(1, 2, 0, 1), -cof(0, 2, 0, 1), cof(0, 1, 0, 1)],
+    ];
+    let det = m[0][0] * adj[0][0] + m[0][1] * adj[1][0] + m[0][2] * adj[2][0];
+    let col = |k: usize| (m[0][k] * m[0][k] + m[1][k] * m[1][k] + m[2][k] * m[2][k]).sqrt();
+    let bound = col(0) * col(1) * col(2);
+    if !(det.abs() >= 1e-8 * bound && bound > 0.0 && det.is_finite()) {
+        return None;
+    }
+    let inv = 1.0 / det;
+    Some(adj.map(|row| row.map(|v| v * inv)))
+}
+
+fn mul3(x: &[[f64; 3]; 3], y: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
+    std::array::from_fn(|r| {
+        std::array::from_fn(|k| x[r][0] * y[0][k] + x[r][1] * y[1][k] + x[r][2] * y[2][k])
+    })
 }
 
 fn failure(err: IkError, iteration: usize) -> BranchOutcome {
@@ -682,153 +826,348 @@ where
     A: ArmInverse + ?Sized,
     W: WristInverse + ?Sized,
 {
-    let (r_t, p_t) = split(pose);
-    let mut trace = BranchTrace {
-        branch,
-        class,
-        cpe: Vec::new(),
-        orientation_error: Vec::new(),
-        newton_steps: 0,
-        outcome: BranchOutcome::IterationLimit,
-        last_joints: None,
-        solutions: Vec::new(),
-        warm_start: *p_f0 != p_t,
+    let p_t = translation(pose);
+    let q = vec![0.0; robot.dof()];
+    let mut run = Progress {
+        trace: BranchTrace {
+            branch,
+            class,
+            cpe: Vec::new(),
+            orientation_error: Vec::new(),
+            newton_steps: 0,
+            outcome: BranchOutcome::IterationLimit,
+            last_joints: None,
+            solutions: Vec::new(),
+            warm_start: *p_f0 != p_t,
+        },
+        work: q.clone(),
+        q,
+        p_f: *p_f0,
+        newton: opts.newton_threshold,
+        growth: 0,
+        slow: 0,
+        state: None,
     };
-    // `q`: the joints of the accepted state (zeros before the first); `work`: the candidate
-    // step's, swapped into `q` when the step is accepted (no allocation per iteration).
-    let mut q = vec![0.0; robot.dof()];
-    let mut work = q.clone();
-    let mut p_f = *p_f0;
-    let mut newton = opts.newton_threshold;
-    let mut growth = 0usize;
-    let mut slow = 0usize;
-    let mut state: Option<State> = None;
-    while trace.cpe.len() < opts.max_iterations {
-        let iteration = trace.cpe.len() + 1;
-        // Newton step if close enough, otherwise a fixed-point step.
-        let mut next = None;
-        if let (Some(threshold), Some(s)) = (newton, state.as_ref())
-            && s.cpe < threshold
-        {
-            work.copy_from_slice(&q);
-            let e = p_t - s.p_hand;
-            let ok = set_wrist(wrist, &mut work, &s.r_f, &r_t, class).is_ok();
-            match newton_arm_step(robot, arm, &work, &e).filter(|_| ok) {
-                Some(x) => {
+    let ctx = Run {
+        robot,
+        arm,
+        wrist,
+        pose,
+        opts,
+    };
+    ctx.iterate(&mut run);
+    ctx.finish(run)
+}
+
+/// A run of the iteration between iterations.
+struct Progress {
+    trace: BranchTrace,
+    /// The joints of the accepted state (zeros before the first).
+    q: Vec<f64>,
+    /// The candidate step's joints, swapped into `q` when the step is accepted (no allocation
+    /// per iteration).
+    work: Vec<f64>,
+    /// The forearm origin of the next fixed-point step (base frame, metres).
+    p_f: Vector3<f64>,
+    /// The Newton threshold while Newton steps are still tried.
+    newton: Option<f64>,
+    growth: usize,
+    slow: usize,
+    state: Option<State>,
+}
+
+/// What every iteration of a run reads.
+struct Run<'a, A: ?Sized, W: ?Sized> {
+    robot: &'a dyn Kinematics,
+    arm: &'a A,
+    wrist: &'a W,
+    pose: &'a Matrix4<f64>,
+    opts: &'a IterativeOptions,
+}
+
+impl<A, W> Run<'_, A, W>
+where
+    A: ArmInverse + ?Sized,
+    W: WristInverse + ?Sized,
+{
+    /// Iterates `run` until it ends (its outcome set, or the iteration cap).
+    fn iterate(&self, run: &mut Progress) {
+        let (robot, arm, wrist, opts) = (self.robot, self.arm, self.wrist, self.opts);
+        let (r_t, p_t) = split(self.pose);
+        let (branch, class) = (run.trace.branch, run.trace.class);
+        let trace = &mut run.trace;
+        while trace.cpe.len() < opts.max_iterations {
+            let iteration = trace.cpe.len() + 1;
+            // Newton step if close enough, otherwise a fixed-point step.
+            let mut next = None;
+            if let (Some(threshold), Some(s)) = (run.newton, run.state.as_ref())
+                && s.cpe < threshold
+            {
+                run.work.copy_from_slice(&run.q);
+                let e = p_t - s.p_hand;
+                let ok = set_first_wrist(wrist, &mut run.work, &s.r_f, &r_t, class).is_ok();
+                match newton_arm_step(robot, arm, &run.work, &e).filter(|_| ok) {
+                    Some(x) => {
+                        match evaluate(
+                            robot,
+                            arm,
+                            wrist,
+                            &mut run.work,
+                            &x,
+                            (&r_t, &p_t),
+                            class,
+                            opts.offset_mode,
+                        ) {
+                            Ok(n) if n.cpe < s.cpe => {
+                                trace.newton_steps += 1;
+                                next = Some(n);
+                            }
+                            _ => run.newton = None,
+                        }
+                    }
+                    None => run.newton = None,
+                }
+            }
+            let next = match next {
+                Some(n) => n,
+                None => {
+                    let x = match arm.solve_branch(&run.p_f, branch) {
+                        Ok(x) => x,
+                        Err(e) => {
+                            trace.outcome = failure(e, iteration);
+                            break;
+                        }
+                    };
+                    run.work.copy_from_slice(&run.q);
                     match evaluate(
                         robot,
                         arm,
                         wrist,
-                        &mut work,
+                        &mut run.work,
                         &x,
                         (&r_t, &p_t),
                         class,
                         opts.offset_mode,
                     ) {
-                        Ok(n) if n.cpe < s.cpe => {
-                            trace.newton_steps += 1;
-                            next = Some(n);
+                        Ok(n) => n,
+                        Err(e) => {
+                            trace.outcome = failure(e, iteration);
+                            break;
                         }
-                        _ => newton = None,
                     }
                 }
-                None => newton = None,
+            };
+            let prev = trace.cpe.last().copied();
+            trace.cpe.push(next.cpe);
+            if let Some(e) = next.orientation_error {
+                trace.orientation_error.push(e);
+            }
+            std::mem::swap(&mut run.q, &mut run.work);
+            run.p_f = p_t - next.r_f * next.offset;
+            let cpe = next.cpe;
+            run.state = Some(next);
+            if cpe < opts.tolerance {
+                trace.outcome = BranchOutcome::Converged;
+                break;
+            }
+            if let Some(prev) = prev {
+                run.growth = if cpe > prev { run.growth + 1 } else { 0 };
+                run.slow = if cpe > opts.stagnation_ratio * prev {
+                    run.slow + 1
+                } else {
+                    0
+                };
+                if run.growth >= opts.divergence_window
+                    || cpe > 100.0 * trace.cpe[0].max(opts.tolerance)
+                {
+                    trace.outcome = BranchOutcome::Diverged;
+                    break;
+                }
+                if run.slow >= opts.stagnation_window {
+                    trace.outcome = BranchOutcome::Stagnated;
+                    break;
+                }
             }
         }
-        let next = match next {
-            Some(n) => n,
-            None => {
-                let x = match arm.solve_branch(&p_f, branch) {
-                    Ok(x) => x,
-                    Err(e) => {
-                        trace.outcome = failure(e, iteration);
-                        break;
+    }
+
+    /// The run that the prepared articulated loop led ([`PreparedIteration::leading`]): its
+    /// fixed-point iterations as they were, then, if it goes on, this iteration's own steps
+    /// (the Newton tail) from its last state. The state is re-evaluated here through the
+    /// robot's forearm chain and must reproduce the loop's last CPE (to 1e-12 m + 1e-6
+    /// relative); a failure's reason is this iteration's own at the same point. `None` (the
+    /// caller runs the branch itself) where either does not hold, which only round-off at a
+    /// threshold can cause.
+    fn resume(&self, lead: &Leading) -> Option<BranchTrace> {
+        let (robot, arm, wrist, opts) = (self.robot, self.arm, self.wrist, self.opts);
+        let (r_t, p_t) = split(self.pose);
+        let (branch, class) = (lead.branch, lead.class);
+        let mut q = vec![0.0; robot.dof()];
+        let mut state = None;
+        let mut p_f = p_t;
+        if let Some(qa) = &lead.q {
+            let x = arm.joints().map(|j| qa[j]);
+            let st = evaluate(
+                robot,
+                arm,
+                wrist,
+                &mut q,
+                &x,
+                (&r_t, &p_t),
+                class,
+                opts.offset_mode,
+            )
+            .ok()?;
+            let last = *lead.cpe.last()?;
+            // False for NaN too.
+            let agrees = (st.cpe - last).abs() <= 1e-12 + 1e-6 * last;
+            if !agrees {
+                return None;
+            }
+            p_f = p_t - st.r_f * st.offset;
+            state = Some(st);
+        }
+        let outcome = match lead.outcome {
+            None | Some(RunOutcome::IterationLimit) => BranchOutcome::IterationLimit,
+            Some(RunOutcome::Converged) => BranchOutcome::Converged,
+            Some(RunOutcome::Diverged) => BranchOutcome::Diverged,
+            Some(RunOutcome::Stagnated) => BranchOutcome::Stagnated,
+            Some(RunOutcome::Unreachable { iteration } | RunOutcome::Singular { iteration }) => {
+                let err = match arm.solve_branch(&p_f, branch) {
+                    Err(e) => e,
+                    Ok(x) => {
+                        let mut w = q.clone();
+                        evaluate(
+                            robot,
+                            arm,
+                            wrist,
+                            &mut w,
+                            &x,
+                            (&r_t, &p_t),
+                            class,
+                            opts.offset_mode,
+                        )
+                        .err()?
                     }
                 };
-                work.copy_from_slice(&q);
-                match evaluate(
-                    robot,
-                    arm,
-                    wrist,
-                    &mut work,
-                    &x,
-                    (&r_t, &p_t),
-                    class,
-                    opts.offset_mode,
-                ) {
-                    Ok(n) => n,
-                    Err(e) => {
-                        trace.outcome = failure(e, iteration);
-                        break;
+                failure(err, iteration)
+            }
+        };
+        let mut run = Progress {
+            trace: BranchTrace {
+                branch,
+                class,
+                cpe: lead.cpe.clone(),
+                orientation_error: Vec::new(),
+                newton_steps: 0,
+                outcome,
+                last_joints: None,
+                solutions: Vec::new(),
+                warm_start: false,
+            },
+            work: q.clone(),
+            q,
+            p_f,
+            newton: opts.newton_threshold,
+            growth: lead.growth,
+            slow: lead.slow,
+            state,
+        };
+        if lead.outcome.is_none() {
+            self.iterate(&mut run);
+        }
+        Some(self.finish(run))
+    }
+
+    /// The ended run's trace: the last joints, and the class's FK-verified solutions if it
+    /// converged.
+    fn finish(&self, run: Progress) -> BranchTrace {
+        let (robot, wrist, pose, opts) = (self.robot, self.wrist, self.pose, self.opts);
+        let Progress {
+            mut trace,
+            mut q,
+            state,
+            ..
+        } = run;
+        let Some(state) = state else {
+            return trace;
+        };
+        let r_t = rotation(pose);
+        let class = trace.class;
+        let sols = set_wrist(wrist, &mut q, &state.r_f, &r_t, class);
+        trace.last_joints = Some(q.clone());
+        if trace.outcome != BranchOutcome::Converged {
+            return trace;
+        }
+        match sols {
+            Ok(sols) => {
+                for s in sols {
+                    let mut qq = q.clone();
+                    for (&j, &v) in wrist.joints().iter().zip(&s.angles) {
+                        qq[j] = v;
+                    }
+                    let sol = verify(robot, pose, qq, trace.cpe.len(), Method::Iterative);
+                    if sol.position_error <= opts.accept_tolerance
+                        && sol.orientation_error <= opts.accept_tolerance
+                    {
+                        trace.solutions.push(sol);
                     }
                 }
             }
-        };
-        let prev = trace.cpe.last().copied();
-        trace.cpe.push(next.cpe);
-        if let Some(e) = next.orientation_error {
-            trace.orientation_error.push(e);
-        }
-        std::mem::swap(&mut q, &mut work);
-        p_f = p_t - next.r_f * next.offset;
-        let cpe = next.cpe;
-        state = Some(next);
-        if cpe < opts.tolerance {
-            trace.outcome = BranchOutcome::Converged;
-            break;
-        }
-        if let Some(prev) = prev {
-            growth = if cpe > prev { growth + 1 } else { 0 };
-            slow = if cpe > opts.stagnation_ratio * prev {
-                slow + 1
-            } else {
-                0
-            };
-            if growth >= opts.divergence_window || cpe > 100.0 * trace.cpe[0].max(opts.tolerance) {
-                trace.outcome = BranchOutcome::Diverged;
-                break;
-            }
-            if slow >= opts.stagnation_window {
-                trace.outcome = BranchOutcome::Stagnated;
-                break;
+            Err(e) => {
+                let iteration = trace.cpe.len();
+                trace.outcome = failure(e, iteration);
             }
         }
+        trace
     }
-    let Some(state) = state else {
-        return trace;
-    };
-    let sols = set_wrist(wrist, &mut q, &state.r_f, &r_t, class);
-    trace.last_joints = Some(q.clone());
-    if trace.outcome != BranchOutcome::Converged {
-        return trace;
-    }
-    match sols {
-        Ok(sols) => {
-            for s in sols {
-                let mut qq = q.clone();
-                for (&j, &v) in wrist.joints().iter().zip(&s.angles) {
-                    qq[j] = v;
-                }
-                let sol = verify(robot, pose, qq, trace.cpe.len(), Method::Iterative);
-                if sol.position_error <= opts.accept_tolerance
-                    && sol.orientation_error <= opts.accept_tolerance
-                {
-                    trace.solutions.push(sol);
-                }
-            }
-        }
-        Err(e) => {
-            let iteration = trace.cpe.len();
-            trace.outcome = failure(e, iteration);
-        }
-    }
-    trace
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::test_support::robot;
+
+    /// The Schur-complement step is the arm part of the full 6×6 solve (nalgebra's LU here),
+    /// also through its LU fallback when the wrist block is singular.
+    #[test]
+    fn arm_step_is_the_arm_part_of_the_full_solve() {
+        let mut seed = 5u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
+        };
+        let mut fallbacks = 0;
+        for k in 0..400 {
+            let mut j: [f64; 36] = std::array::from_fn(|_| next());
+            let arm = [[0, 1, 2], [3, 4, 5], [0, 2, 4], [1, 3, 5]][k % 4];
+            let wrist: Vec<usize> = (0..6).filter(|c| !arm.contains(c)).collect();
+            if k % 5 == 0 {
+                // The wrist's angular block of rank 2: its third column a sum of the others.
+                for r in 3..6 {
+                    j[wrist[2] * 6 + r] = j[wrist[0] * 6 + r] + j[wrist[1] * 6 + r];
+                }
+                fallbacks += 1;
+            }
+            let e = Vector3::new(next(), next(), next());
+            let full = nalgebra::Matrix6::from_column_slice(&j)
+                .lu()
+                .solve(&nalgebra::Vector6::new(e.x, e.y, e.z, 0.0, 0.0, 0.0))
+                .unwrap();
+            let got = arm_part_of_step(&j, arm, &e).unwrap();
+            let scale = full.amax().max(1.0);
+            for i in 0..3 {
+                assert!(
+                    (got[i] - full[arm[i]]).abs() < 1e-9 * scale,
+                    "{k}: {got:?} vs {full:?}"
+                );
+            }
+        }
+        assert!(fallbacks > 50);
+        assert!(inverse3(&[[1.0, 2.0, 3.0], [2.0, 4.0, 6.0], [0.0, 1.0, 1.0]]).is_none());
+    }
 
     #[test]
     fn first_cpe_is_the_offset_and_runs_converge() {

@@ -475,6 +475,64 @@ impl<'a> PreparedIteration<'a> {
         out[0]
     }
 
+    /// The leading fixed-point phase of every (arm branch, offset class) run for `pose`, for
+    /// the free iteration ([`crate::ik::iterative::iterate`] in its bisector form): each run
+    /// evaluated as a lane until it ends or goes on with a CPE below `switch` (where the
+    /// free iteration's Newton tail takes over; `0` for none). `None` unless the loop is the
+    /// articulated one (the other arms' loop is the free iteration's own). `pose` must be
+    /// valid and `opts` checked.
+    pub(crate) fn leading(
+        &self,
+        pose: &Matrix4<f64>,
+        opts: &IterativeOptions,
+        switch: f64,
+    ) -> Option<Vec<Leading>> {
+        let Loop::Articulated {
+            l1, c0, inv_2l3, ..
+        } = self.parts.kind
+        else {
+            return None;
+        };
+        let t = self.target(pose);
+        let mut list = [(0usize, OffsetClass::Principal); 2 * MAX_BRANCHES];
+        let mut n = 0;
+        for branch in 0..self.branch_count() {
+            for class in OffsetClass::BOTH {
+                list[n] = (branch, class);
+                n += 1;
+            }
+        }
+        let mut history: Vec<Vec<f64>> = (0..n).map(|_| Vec::with_capacity(8)).collect();
+        let mut states =
+            [RunState::new(&t, 0, OffsetClass::Principal, self.parts.l); 2 * MAX_BRANCHES];
+        let g = lanes::Articulated { l1, c0, inv_2l3 };
+        lanes::run(
+            &g,
+            &t,
+            self.parts.l,
+            &list[..n],
+            opts,
+            switch,
+            &mut history,
+            &mut states[..n],
+        );
+        Some(
+            states[..n]
+                .iter()
+                .zip(history)
+                .map(|(st, cpe)| Leading {
+                    branch: st.run.branch,
+                    class: st.run.class,
+                    outcome: (!st.switched).then_some(st.run.outcome),
+                    growth: st.growth,
+                    slow: st.slow,
+                    q: (!cpe.is_empty()).then(|| self.arm_joints(&st.x).0),
+                    cpe,
+                })
+                .collect(),
+        )
+    }
+
     /// The runs of `list`, each to its end. The articulated loop evaluates them as lanes
     /// ([`lanes`]); the chain loop steps them in lockstep, one iteration of each active run
     /// per round. Either way every run does exactly its own operations (the same bits as
@@ -495,7 +553,16 @@ impl<'a> PreparedIteration<'a> {
                 l1, c0, inv_2l3, ..
             } => {
                 let g = lanes::Articulated { l1, c0, inv_2l3 };
-                lanes::run(&g, t, self.parts.l, &list[..n], opts, &mut states[..n]);
+                lanes::run(
+                    &g,
+                    t,
+                    self.parts.l,
+                    &list[..n],
+                    opts,
+                    0.0,
+                    &mut [],
+                    &mut states[..n],
+                );
             }
             Loop::Chain => {
                 for (st, &(branch, class)) in states.iter_mut().zip(&list[..n]) {
@@ -548,7 +615,7 @@ impl<'a> PreparedIteration<'a> {
         if st.failed || run.outcome != RunOutcome::Converged {
             return run;
         }
-        match self.finish(t, &st.w, &st.x, run.class) {
+        match self.finish(t, &st.x, run.class) {
             Some(joints) => run.joints = joints,
             None => {
                 run.outcome = RunOutcome::Singular {
@@ -566,7 +633,7 @@ impl<'a> PreparedIteration<'a> {
         &self,
         w: &[f64; 3],
         branch: usize,
-        x: &mut [f64; 5],
+        x: &mut [f64; 6],
     ) -> Result<[f64; 3], Fail> {
         let p = Vector3::new(w[0], w[1], w[2]);
         let joints = self
@@ -577,7 +644,7 @@ impl<'a> PreparedIteration<'a> {
                 IkError::Singular(_) => Fail::Singular,
                 _ => Fail::Unreachable,
             })?;
-        *x = [joints[0], joints[1], joints[2], 0.0, 0.0];
+        *x = [joints[0], joints[1], joints[2], 0.0, 0.0, 0.0];
         let mut q = [0.0; 6];
         for k in 0..3 {
             q[self.parts.arm_joints[k]] = joints[k];
@@ -586,24 +653,19 @@ impl<'a> PreparedIteration<'a> {
         Ok([t_f[(0, 2)], t_f[(1, 2)], t_f[(2, 2)]])
     }
 
-    /// Arm joints of the converged run and the class's two wrist twins.
-    fn finish(
-        &self,
-        t: &Target,
-        w: &[f64; 3],
-        x: &[f64; 5],
-        class: OffsetClass,
-    ) -> Option<[[f64; 6]; 2]> {
+    /// The robot's joint vector with the arm joints of the evaluated arm `x` (see
+    /// [`RunState`]; the wrist joints zero), and, for the articulated reference geometry,
+    /// `F_R_0` from the same `x`.
+    fn arm_joints(&self, x: &[f64; 6]) -> ([f64; 6], Option<Matrix3<f64>>) {
         let mut q = [0.0; 6];
-        let mut f_r_h = None;
         match self.parts.kind {
             Loop::Articulated { l3, .. } => {
-                let [c1, s1, k3, cp, sp] = *x;
+                let [c1, s1, k3, cp, sp, wz] = *x;
                 // The inlinable atan2 (within 4.5e-16 rad of the library's): the eight runs'
                 // finishing calls overlap instead of each going through libm.
                 let t1 = atan2(s1, c1);
                 let psi = atan2(sp, cp);
-                let t2 = atan2(w[2] - l3 * sp, k3 - l3 * cp);
+                let t2 = atan2(wz - l3 * sp, k3 - l3 * cp);
                 let xs = [t1, t2, psi - t2];
                 for k in 0..3 {
                     let v = xs[k] - self.parts.offsets[k];
@@ -613,16 +675,25 @@ impl<'a> PreparedIteration<'a> {
                         v
                     };
                 }
-                if self.parts.reference_rotation {
-                    f_r_h = Some(reference_rotation(c1, s1, cp, sp) * t.r_h);
-                }
+                let r = self
+                    .parts
+                    .reference_rotation
+                    .then(|| reference_rotation(c1, s1, cp, sp));
+                (q, r)
             }
             Loop::Chain => {
                 for k in 0..3 {
                     q[self.parts.arm_joints[k]] = x[k];
                 }
+                (q, None)
             }
         }
+    }
+
+    /// Arm joints of the converged run and the class's two wrist twins.
+    fn finish(&self, t: &Target, x: &[f64; 6], class: OffsetClass) -> Option<[[f64; 6]; 2]> {
+        let (q, f_r_0) = self.arm_joints(x);
+        let f_r_h = f_r_0.map(|r| r * t.r_h);
         let f_r_h = match f_r_h {
             Some(r) => r,
             None => {
@@ -646,6 +717,23 @@ impl<'a> PreparedIteration<'a> {
     }
 }
 
+/// Where one run's leading fixed-point phase ([`PreparedIteration::leading`]) left it.
+#[derive(Clone, Debug)]
+pub(crate) struct Leading {
+    pub(crate) branch: usize,
+    pub(crate) class: OffsetClass,
+    /// CPE after each successful evaluation, metres.
+    pub(crate) cpe: Vec<f64>,
+    /// How the run ended; `None` if it goes on (its CPE fell below the switch).
+    pub(crate) outcome: Option<RunOutcome>,
+    /// The stopping tests' counters (see [`IterativeOptions`]).
+    pub(crate) growth: usize,
+    pub(crate) slow: usize,
+    /// The robot's joint vector at the last successful evaluation (the arm joints; the wrist
+    /// joints zero), if there was one.
+    pub(crate) q: Option<[f64; 6]>,
+}
+
 /// The state of one run of [`PreparedIteration`] between iterations.
 #[derive(Clone, Copy, Debug)]
 struct RunState {
@@ -654,15 +742,17 @@ struct RunState {
     sl: f64,
     /// The forearm origin being iterated.
     w: [f64; 3],
-    /// The arm at the last evaluated `w`: articulated `(c1, s1, K3, cψ, sψ)`, or the chain's
-    /// three joint values.
-    x: [f64; 5],
+    /// The arm at the last evaluated forearm origin: articulated `(c1, s1, K3, cψ, sψ, W_z)`,
+    /// or the chain's three joint values.
+    x: [f64; 6],
     first: f64,
     prev: f64,
     growth: usize,
     slow: usize,
     /// Still iterating.
     active: bool,
+    /// Stopped going on below the switch CPE of [`PreparedIteration::leading`] (no outcome).
+    switched: bool,
     /// Ended by a failure (its outcome says which).
     failed: bool,
 }
@@ -746,12 +836,13 @@ impl RunState {
             },
             sl: class.sign() * l,
             w: t.p,
-            x: [0.0; 5],
+            x: [0.0; 6],
             first: 0.0,
             prev: f64::INFINITY,
             growth: 0,
             slow: 0,
             active: true,
+            switched: false,
             failed: false,
         }
     }

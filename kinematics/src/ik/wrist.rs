@@ -584,6 +584,26 @@ impl WristGeometry {
         }
     }
 
+    /// The first of [`WristGeometry::solve_class`]'s solutions (the same angles), without
+    /// building the others; same errors.
+    pub fn first_of_class(
+        &self,
+        f_r_last: &Matrix3<f64>,
+        class: OffsetClass,
+    ) -> Result<Option<[f64; 3]>, IkError> {
+        match self {
+            WristGeometry::Duj(w) => {
+                let f_r_h = w.hand_rotation(f_r_last);
+                check_finite(&f_r_h)?;
+                let p = duj_principal(&f_r_h)?;
+                Ok(Some(duj_class_from_principal(&p, class)[0]))
+            }
+            WristGeometry::Spherical(_) => {
+                Ok(self.solve_class(f_r_last, class)?.first().map(|s| s.angles))
+            }
+        }
+    }
+
     /// The two DUJ wrist solutions reaching `F_R_last` with the hand frame `{H}`'s origin at
     /// `F_P_H = L u` (`u` a unit vector in `{F}`; the `[tool]` is stripped from `F_R_last`);
     /// see [`duj_from_offset`]. The class is that of `sign(c5 c6) = sign(u_z)` (`Principal`
@@ -635,6 +655,25 @@ impl WristGeometry {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn first_of_class_is_the_first_solution() {
+        let robot = crate::test_support::robot("articulated-duj");
+        let w = WristGeometry::from_robot(&robot).unwrap();
+        for k in 0..50 {
+            let x = 0.37 * k as f64;
+            let r = nalgebra::Rotation3::from_euler_angles(x.sin(), 0.7 * x.cos(), x).into_inner();
+            for class in w.classes().iter().copied() {
+                let all = w.solve_class(&r, class);
+                let first = w.first_of_class(&r, class);
+                match (all, first) {
+                    (Ok(all), Ok(first)) => assert_eq!(first, all.first().map(|s| s.angles)),
+                    (Err(a), Err(b)) => assert_eq!(a, b),
+                    (a, b) => panic!("{a:?} vs {b:?}"),
+                }
+            }
+        }
+    }
     use crate::ik::types::{rotation, rotation_angle_between, translation};
     use crate::test_support::{lcg, robot};
 

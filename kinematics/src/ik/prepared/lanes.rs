@@ -31,8 +31,8 @@ struct Eval<const N: usize> {
     rho: [f64; N],
     d: [f64; N],
     m: [f64; N],
-    /// `(c1, s1, K3, cψ, sψ)`.
-    x: [[f64; N]; 5],
+    /// `(c1, s1, K3, cψ, sψ, W_z)`.
+    x: [[f64; N]; 6],
     n: [f64; N],
     next: [[f64; N]; 3],
     cpe: [f64; N],
@@ -79,6 +79,7 @@ fn evaluate<const N: usize>(
         e.x[2][i] = k3;
         e.x[3][i] = cp;
         e.x[4][i] = sp;
+        e.x[5][i] = wz;
         e.n[i] = n;
         for c in 0..3 {
             e.next[c][i] = next[c];
@@ -105,14 +106,24 @@ fn arm_failure(rho: f64, d: f64, m: f64) -> Option<Fail> {
 /// the last evaluation) to `out`. The runs start as eight lanes; whenever at most half of
 /// the lanes are still going, those go on as a kernel half as wide (no packed work spent on
 /// ended runs; the bits are the same, each lane being independent).
+///
+/// A run that goes on with a CPE below `switch` stops there, marked `switched` (its state is
+/// ready for the next iteration): the free iteration's Newton tail takes over
+/// ([`super::PreparedIteration::leading`]); `switch = 0` never stops a run. Each run's CPE
+/// after every successful evaluation is pushed to `history[run]`, where `history` has an
+/// entry for it (an empty slice records nothing).
+#[allow(clippy::too_many_arguments)]
 pub(super) fn run(
     g: &Articulated,
     t: &Target,
     l: f64,
     list: &[(usize, OffsetClass)],
     opts: &IterativeOptions,
+    switch: f64,
+    history: &mut [Vec<f64>],
     out: &mut [RunState],
 ) {
+    let ctx = Context { g, t, opts, switch };
     let n = list.len().min(LANES).min(out.len());
     let mut going = [0usize; LANES];
     for (i, &(branch, class)) in list[..n].iter().enumerate() {
@@ -121,17 +132,25 @@ pub(super) fn run(
     }
     let mut len = n;
     if len > 4 {
-        len = phase::<8>(g, t, opts, out, &mut going, len, 4);
+        len = phase::<8>(&ctx, history, out, &mut going, len, 4);
     }
     if len > 2 {
-        len = phase::<4>(g, t, opts, out, &mut going, len, 2);
+        len = phase::<4>(&ctx, history, out, &mut going, len, 2);
     }
     if len > 1 {
-        len = phase::<2>(g, t, opts, out, &mut going, len, 1);
+        len = phase::<2>(&ctx, history, out, &mut going, len, 1);
     }
     if len > 0 {
-        phase::<1>(g, t, opts, out, &mut going, len, 0);
+        phase::<1>(&ctx, history, out, &mut going, len, 0);
     }
+}
+
+/// What every phase of one [`run`] call shares.
+struct Context<'a> {
+    g: &'a Articulated,
+    t: &'a Target,
+    opts: &'a IterativeOptions,
+    switch: f64,
 }
 
 /// Most runs of one [`run`] call.
@@ -142,9 +161,8 @@ pub(super) const LANES: usize = 8;
 /// and returns their number. Each lane's forearm origin is read from and written back to
 /// its state.
 fn phase<const N: usize>(
-    g: &Articulated,
-    t: &Target,
-    opts: &IterativeOptions,
+    ctx: &Context<'_>,
+    history: &mut [Vec<f64>],
     states: &mut [RunState],
     going: &mut [usize; LANES],
     len: usize,
@@ -169,16 +187,18 @@ fn phase<const N: usize>(
         rho: [0.0; N],
         d: [0.0; N],
         m: [0.0; N],
-        x: [[0.0; N]; 5],
+        x: [[0.0; N]; 6],
         n: [0.0; N],
         next: [[0.0; N]; 3],
         cpe: [0.0; N],
     };
+    let opts = ctx.opts;
     loop {
-        evaluate(g, t, &w, &sh, &el, &sl, &mut e);
+        evaluate(ctx.g, ctx.t, &w, &sh, &el, &sl, &mut e);
         let mut active = 0;
         for j in 0..len {
-            let st = &mut states[going[j]];
+            let i = going[j];
+            let st = &mut states[i];
             if !st.active || !st.begin(opts) {
                 continue;
             }
@@ -187,12 +207,24 @@ fn phase<const N: usize>(
                 st.fail(f.at(iteration));
                 continue;
             }
-            st.x = std::array::from_fn(|k| e.x[k][j]);
-            if st.advance(iteration, e.n[j], e.cpe[j], opts) {
+            let going_on = st.advance(iteration, e.n[j], e.cpe[j], opts);
+            // A successful evaluation (not the wrist singularity): its arm and CPE count.
+            if st.run.iterations == iteration {
+                st.x = std::array::from_fn(|k| e.x[k][j]);
+                if let Some(h) = history.get_mut(i) {
+                    h.push(e.cpe[j]);
+                }
+            }
+            if going_on {
                 for c in 0..3 {
                     w[c][j] = e.next[c][j];
                 }
-                active += 1;
+                if e.cpe[j] < ctx.switch {
+                    st.active = false;
+                    st.switched = true;
+                } else {
+                    active += 1;
+                }
             }
         }
         if active <= stop {

@@ -370,6 +370,7 @@ pub(crate) fn iterate_valid(
         let pose = valid.matrix();
         let switch = opts.newton_threshold.unwrap_or(0.0);
         if let Some(leads) = prepared.leading(&pose, opts, switch) {
+            let mut leads: Vec<Option<Leading>> = leads.into_iter().map(Some).collect();
             let ctx = Run {
                 robot,
                 arm,
@@ -381,8 +382,12 @@ pub(crate) fn iterate_valid(
             for branch in 0..arm.branch_count() {
                 for &class in wrist.classes() {
                     let lead = leads
-                        .iter()
-                        .find(|l| l.branch == branch && l.class == class);
+                        .iter_mut()
+                        .find(|l| {
+                            l.as_ref()
+                                .is_some_and(|l| l.branch == branch && l.class == class)
+                        })
+                        .and_then(Option::take);
                     traces.push(match lead.and_then(|l| ctx.resume(l)) {
                         Some(t) => t,
                         None => run_branch(robot, arm, wrist, &pose, branch, class, opts),
@@ -998,7 +1003,7 @@ where
     /// relative); a failure's reason is this iteration's own at the same point. `None` (the
     /// caller runs the branch itself) where either does not hold, which only round-off at a
     /// threshold can cause.
-    fn resume(&self, lead: &Leading) -> Option<BranchTrace> {
+    fn resume(&self, lead: Leading) -> Option<BranchTrace> {
         let (robot, arm, wrist, opts) = (self.robot, self.arm, self.wrist, self.opts);
         let (r_t, p_t) = split(self.pose);
         let (branch, class) = (lead.branch, lead.class);
@@ -1057,7 +1062,7 @@ where
             trace: BranchTrace {
                 branch,
                 class,
-                cpe: lead.cpe.clone(),
+                cpe: lead.cpe,
                 orientation_error: Vec::new(),
                 newton_steps: 0,
                 outcome,
@@ -1095,8 +1100,8 @@ where
         let r_t = rotation(pose);
         let class = trace.class;
         let sols = set_wrist(wrist, &mut q, &state.r_f, &r_t, class);
-        trace.last_joints = Some(q.clone());
         if trace.outcome != BranchOutcome::Converged {
+            trace.last_joints = Some(q);
             return trace;
         }
         match sols {
@@ -1119,6 +1124,7 @@ where
                 trace.outcome = failure(e, iteration);
             }
         }
+        trace.last_joints = Some(q);
         trace
     }
 }

@@ -656,6 +656,7 @@ impl<'a> PreparedIteration<'a> {
     /// The robot's joint vector with the arm joints of the evaluated arm `x` (see
     /// [`RunState`]; the wrist joints zero), and, for the articulated reference geometry,
     /// `F_R_0` from the same `x`.
+    #[inline(always)]
     fn arm_joints(&self, x: &[f64; 6]) -> ([f64; 6], Option<Matrix3<f64>>) {
         let mut q = [0.0; 6];
         match self.parts.kind {

@@ -115,7 +115,7 @@ fn iterate_led_by_the_prepared_loop_is_the_free_iteration() {
         newton_threshold: None,
         ..IterativeOptions::default()
     };
-    let mut compared = 0;
+    let (mut compared, mut restarted) = (0, 0);
     for robot in [generated as &dyn Kinematics, &interpreted] {
         let arm = kinematics::ik::arm::ArmGeometry::from_robot(robot).unwrap();
         let wrist = kinematics::ik::wrist::WristGeometry::from_robot(robot).unwrap();
@@ -132,6 +132,7 @@ fn iterate_led_by_the_prepared_loop_is_the_free_iteration() {
                         continue;
                     }
                     compared += 1;
+                    restarted += usize::from(a.warm_start);
                     assert_eq!(a.outcome, b.outcome, "{pose}");
                     assert_eq!(a.iterations(), b.iterations(), "{:?} vs {:?}", a.cpe, b.cpe);
                     assert_eq!(a.newton_steps, b.newton_steps);
@@ -154,6 +155,7 @@ fn iterate_led_by_the_prepared_loop_is_the_free_iteration() {
         }
     }
     assert!(compared > 5000, "only {compared} runs compared");
+    assert!(restarted > 20, "only {restarted} restarted runs compared");
 }
 
 /// The runs of one `iterate` call are evaluated together as lanes (eight, then narrower as

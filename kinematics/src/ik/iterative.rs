@@ -388,14 +388,22 @@ pub(crate) fn iterate_valid(
                                 .is_some_and(|l| l.branch == branch && l.class == class)
                         })
                         .and_then(Option::take);
-                    traces.push(match lead.and_then(|l| ctx.resume(l)) {
+                    traces.push(match lead.and_then(|l| ctx.resume(l, None)) {
                         Some(t) => t,
                         None => run_branch(robot, arm, wrist, &pose, branch, class, opts),
                     });
                 }
             }
             if opts.warm_start {
-                warm_restarts(robot, arm, wrist, &pose, opts, &mut traces);
+                let rerun = |branch, class, p_f0: &Vector3<f64>| {
+                    prepared
+                        .leading_from(&pose, opts, switch, (branch, class), p_f0)
+                        .and_then(|l| ctx.resume(l, Some(p_f0)))
+                        .unwrap_or_else(|| {
+                            run_branch_from(robot, arm, wrist, &pose, branch, class, opts, p_f0)
+                        })
+                };
+                warm_restarts(robot, arm, wrist, &pose, &mut traces, rerun);
             }
             return Ok(IterativeResult { traces });
         }
@@ -454,7 +462,16 @@ where
         }
     }
     if opts.warm_start {
-        warm_restarts(robot, arm, wrist, pose, opts, &mut traces);
+        warm_restarts(
+            robot,
+            arm,
+            wrist,
+            pose,
+            &mut traces,
+            |branch, class, p_f0| {
+                run_branch_from(robot, arm, wrist, pose, branch, class, opts, p_f0)
+            },
+        );
     }
     Ok(IterativeResult { traces })
 }
@@ -493,16 +510,19 @@ const MAX_RESTARTS: usize = 3;
 /// length). The first rerun that converges replaces the failed trace; otherwise the failed
 /// trace keeps its outcome and, if it had no iterate, takes a rerun's last joints as a
 /// fallback seed.
-fn warm_restarts<A, W>(
+/// `rerun(branch, class, p_f0)` runs one (branch, class) from `p_f0` ([`run_branch_from`],
+/// or the same run led by the prepared loop).
+fn warm_restarts<A, W, R>(
     robot: &dyn Kinematics,
     arm: &A,
     wrist: &W,
     pose: &Matrix4<f64>,
-    opts: &IterativeOptions,
     traces: &mut [BranchTrace],
+    rerun: R,
 ) where
     A: ArmInverse + ?Sized,
     W: WristInverse + ?Sized,
+    R: Fn(usize, OffsetClass, &Vector3<f64>) -> BranchTrace,
 {
     let (r_t, p_t) = split(pose);
     // Offset length: |F_P_last| of any class (the same for every orientation without a tool).
@@ -547,7 +567,7 @@ fn warm_restarts<A, W>(
                 continue;
             }
             runs += 1;
-            let rerun = run_branch_from(robot, arm, wrist, pose, branch, class, opts, &p_f0);
+            let rerun = rerun(branch, class, &p_f0);
             if rerun.outcome == BranchOutcome::Converged {
                 traces[i] = rerun;
                 break;
@@ -771,9 +791,11 @@ fn inverse3(m: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
         [cof(1, 2, 0, 1), -cof(0, 2, 0, 1), cof(0, 1, 0, 1)],
     ];
     let det = m[0][0] * adj[0][0] + m[0][1] * adj[1][0] + m[0][2] * adj[2][0];
-    let col = |k: usize| (m[0][k] * m[0][k] + m[1][k] * m[1][k] + m[2][k] * m[2][k]).sqrt();
-    let bound = col(0) * col(1) * col(2);
-    if !(det.abs() >= 1e-8 * bound && bound > 0.0 && det.is_finite()) {
+    // Squared, so that no square root is taken.
+    let col2 = |k: usize| m[0][k] * m[0][k] + m[1][k] * m[1][k] + m[2][k] * m[2][k];
+    let bound2 = col2(0) * col2(1) * col2(2);
+    let far_from_singular = det * det >= 1e-16 * bound2 && bound2 > 0.0 && det.is_finite();
+    if !far_from_singular {
         return None;
     }
     let inv = 1.0 / det;
@@ -1003,13 +1025,13 @@ where
     /// relative); a failure's reason is this iteration's own at the same point. `None` (the
     /// caller runs the branch itself) where either does not hold, which only round-off at a
     /// threshold can cause.
-    fn resume(&self, lead: Leading) -> Option<BranchTrace> {
+    fn resume(&self, lead: Leading, start: Option<&Vector3<f64>>) -> Option<BranchTrace> {
         let (robot, arm, wrist, opts) = (self.robot, self.arm, self.wrist, self.opts);
         let (r_t, p_t) = split(self.pose);
         let (branch, class) = (lead.branch, lead.class);
         let mut q = vec![0.0; robot.dof()];
         let mut state = None;
-        let mut p_f = p_t;
+        let mut p_f = start.copied().unwrap_or(p_t);
         if let Some(qa) = &lead.q {
             let x = arm.joints().map(|j| qa[j]);
             let st = evaluate(
@@ -1068,7 +1090,7 @@ where
                 outcome,
                 last_joints: None,
                 solutions: Vec::new(),
-                warm_start: false,
+                warm_start: start.is_some_and(|p| *p != p_t),
             },
             work: q.clone(),
             q,

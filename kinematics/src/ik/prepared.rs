@@ -487,13 +487,6 @@ impl<'a> PreparedIteration<'a> {
         opts: &IterativeOptions,
         switch: f64,
     ) -> Option<Vec<Leading>> {
-        let Loop::Articulated {
-            l1, c0, inv_2l3, ..
-        } = self.parts.kind
-        else {
-            return None;
-        };
-        let t = self.target(pose);
         let mut list = [(0usize, OffsetClass::Principal); 2 * MAX_BRANCHES];
         let mut n = 0;
         for branch in 0..self.branch_count() {
@@ -502,6 +495,47 @@ impl<'a> PreparedIteration<'a> {
                 n += 1;
             }
         }
+        self.lead(pose, opts, switch, &list[..n], &[])
+    }
+
+    /// [`PreparedIteration::leading`] for one (branch, class) run from the forearm origin
+    /// `start` (base frame, metres) instead of the zero-offset guess (the free iteration's
+    /// restarts).
+    pub(crate) fn leading_from(
+        &self,
+        pose: &Matrix4<f64>,
+        opts: &IterativeOptions,
+        switch: f64,
+        (branch, class): (usize, OffsetClass),
+        start: &Vector3<f64>,
+    ) -> Option<Leading> {
+        let mut w = [start.x, start.y, start.z];
+        if let Some(b) = &self.parts.base_inv {
+            w = std::array::from_fn(|r| {
+                b[(r, 0)] * start.x + b[(r, 1)] * start.y + b[(r, 2)] * start.z + b[(r, 3)]
+            });
+        }
+        self.lead(pose, opts, switch, &[(branch, class)], &[w])?
+            .pop()
+    }
+
+    /// The leading phase of `list`'s runs (from `starts`, loop frame, where given).
+    fn lead(
+        &self,
+        pose: &Matrix4<f64>,
+        opts: &IterativeOptions,
+        switch: f64,
+        list: &[(usize, OffsetClass)],
+        starts: &[[f64; 3]],
+    ) -> Option<Vec<Leading>> {
+        let Loop::Articulated {
+            l1, c0, inv_2l3, ..
+        } = self.parts.kind
+        else {
+            return None;
+        };
+        let t = self.target(pose);
+        let n = list.len().min(2 * MAX_BRANCHES);
         let mut history: Vec<Vec<f64>> = (0..n).map(|_| Vec::with_capacity(8)).collect();
         let mut states =
             [RunState::new(&t, 0, OffsetClass::Principal, self.parts.l); 2 * MAX_BRANCHES];
@@ -513,6 +547,7 @@ impl<'a> PreparedIteration<'a> {
             &list[..n],
             opts,
             switch,
+            starts,
             &mut history,
             &mut states[..n],
         );
@@ -560,6 +595,7 @@ impl<'a> PreparedIteration<'a> {
                     &list[..n],
                     opts,
                     0.0,
+                    &[],
                     &mut [],
                     &mut states[..n],
                 );

@@ -106,6 +106,8 @@ fn arm_failure(rho: f64, d: f64, m: f64) -> Option<Fail> {
 /// the last evaluation) to `out`. The runs start as eight lanes; whenever at most half of
 /// the lanes are still going, those go on as a kernel half as wide (no packed work spent on
 /// ended runs; the bits are the same, each lane being independent).
+/// `starts[run]`, where `starts` has an entry for the run, replaces its zero-offset guess
+/// (the loop's frame, metres).
 ///
 /// A run that goes on with a CPE below `switch` stops there, marked `switched` (its state is
 /// ready for the next iteration): the free iteration's Newton tail takes over
@@ -120,6 +122,7 @@ pub(super) fn run(
     list: &[(usize, OffsetClass)],
     opts: &IterativeOptions,
     switch: f64,
+    starts: &[[f64; 3]],
     history: &mut [Vec<f64>],
     out: &mut [RunState],
 ) {
@@ -128,6 +131,9 @@ pub(super) fn run(
     let mut going = [0usize; LANES];
     for (i, &(branch, class)) in list[..n].iter().enumerate() {
         out[i] = RunState::new(t, branch, class, l);
+        if let Some(w) = starts.get(i) {
+            out[i].w = *w;
+        }
         going[i] = i;
     }
     let mut len = n;

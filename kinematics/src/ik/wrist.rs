@@ -105,7 +105,7 @@ pub fn duj_offset_direction(f_r_h: &Matrix3<f64>) -> Result<Vector3<f64>, IkErro
 /// `u·(c4, s4, 0) = s6`), algebraically equal to the ERRATA's `atan2(r23 − r11, r13 + r21)`
 /// but accurate to `ε / (c5 c6)` instead of `ε / (c5 c6)²` near the wrist singularity (at
 /// 1e-4 rad from θ6 = 90°: 1e-12 rad instead of 1.5e-9). Errors as [`duj_offset_direction`].
-#[inline]
+#[inline(always)]
 pub fn duj_principal(f_r_h: &Matrix3<f64>) -> Result<[f64; 3], IkError> {
     let u = duj_offset_direction(f_r_h)?;
     let rz = Vector3::new(f_r_h[(0, 2)], f_r_h[(1, 2)], f_r_h[(2, 2)]);

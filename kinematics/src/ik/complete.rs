@@ -2625,8 +2625,11 @@ fn articulated_statuses(
         // |dψ| ≤ |(e·dW, dW_z)| / (L3 |sin θ3|) (the planar two-link inverse Jacobian,
         // det = L2 L3 sin θ3). ∂ẑ_F/∂θ1 = cψ e⊥ and ∂ẑ_F/∂ψ (unit, in the arm plane) are
         // orthogonal, and so are the two parts of dW, hence
-        // |dẑ_F|² ≤ (e⊥·dW)²/ρ² + |(e·dW, dW_z)|²/(L3 sin θ3)² ≤ max(1/ρ, 1/(L3 sin θ3))² |dW|².
-        let lip_z = (1.0 / rho_min).max(1.0 / (l3 * sin_min));
+        // |dẑ_F|² = cψ² dθ1² + dψ² ≤ cψ² (e⊥·dW)²/ρ² + |(e·dW, dW_z)|²/(L3 sin θ3)²
+        //        ≤ max(|cψ|/ρ, 1/(L3 sin θ3))² |dW|²,
+        // with |cψ| bounded on the ball from its centre value: along a segment from P,
+        // |d cψ| ≤ |dψ| ≤ |dW| / (L3 sin θ3), and |W − P| ≤ L.
+        let lip_psi = 1.0 / (l3 * sin_min);
         // θ1 = atan2(P_Y, P_X) (+ π): (c1, s1) = shoulder · P_h / ρ.
         let (c1, s1) = (shoulder * p.x / rho, shoulder * p.y / rho);
         let k = c1 * p.x + s1 * p.y - l1;
@@ -2635,6 +2638,8 @@ fn articulated_statuses(
         let delta = (m / k.hypot(p.z)).clamp(-1.0, 1.0).acos();
         for (ei, psi) in [base + delta, base - delta].into_iter().enumerate() {
             let (sp, cp) = psi.sin_cos();
+            let c_max = (cp.abs() + l * lip_psi).min(1.0);
+            let lip_z = (c_max / rho_min).max(lip_psi);
             let z0 = Vector3::new(c1 * cp, s1 * cp, sp);
             let n_min = (z0 + y).norm() - l * lip_z;
             out[2 * si + ei] = if n_min > 2.0 * MIN_C5C6 && l * lip_z / n_min < 1.0 {

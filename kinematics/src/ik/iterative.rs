@@ -158,6 +158,19 @@ pub trait WristInverse {
     ) -> Result<Option<[f64; 3]>, IkError> {
         Ok(self.solve_class(f_r_last, class)?.first().map(|s| s.angles))
     }
+    /// Calls `visit` with each of [`WristInverse::solve_class`]'s solutions, in its order (an
+    /// implementation may answer without building a vector).
+    fn visit_class(
+        &self,
+        f_r_last: &Matrix3<f64>,
+        class: OffsetClass,
+        visit: &mut dyn FnMut([f64; 3]),
+    ) -> Result<(), IkError> {
+        for s in self.solve_class(f_r_last, class)? {
+            visit(s.angles);
+        }
+        Ok(())
+    }
     /// Joint-vector indices of the wrist joints.
     fn joints(&self) -> [usize; 3];
 }
@@ -189,6 +202,14 @@ impl WristInverse for WristGeometry {
         class: OffsetClass,
     ) -> Result<Option<[f64; 3]>, IkError> {
         WristGeometry::first_of_class(self, f_r_last, class)
+    }
+    fn visit_class(
+        &self,
+        f_r_last: &Matrix3<f64>,
+        class: OffsetClass,
+        visit: &mut dyn FnMut([f64; 3]),
+    ) -> Result<(), IkError> {
+        WristGeometry::visit_class(self, f_r_last, class, visit)
     }
 }
 
@@ -369,8 +390,7 @@ pub(crate) fn iterate_valid(
         check_options(opts)?;
         let pose = valid.matrix();
         let switch = opts.newton_threshold.unwrap_or(0.0);
-        if let Some(leads) = prepared.leading(&pose, opts, switch) {
-            let mut leads: Vec<Option<Leading>> = leads.into_iter().map(Some).collect();
+        if let Some(mut leads) = prepared.leading(&pose, opts, switch) {
             let ctx = Run {
                 robot,
                 arm,
@@ -378,7 +398,10 @@ pub(crate) fn iterate_valid(
                 pose: &pose,
                 opts,
             };
-            let mut traces = Vec::with_capacity(arm.branch_count() * wrist.classes().len());
+            // Every run handed over first, then their Newton tails stepped in lockstep (one
+            // step of each run still going per round: the same steps as one run at a time,
+            // so the same traces, but independent runs' long dependency chains overlap).
+            let mut runs = Vec::with_capacity(arm.branch_count() * wrist.classes().len());
             for branch in 0..arm.branch_count() {
                 for &class in wrist.classes() {
                     let lead = leads
@@ -388,12 +411,26 @@ pub(crate) fn iterate_valid(
                                 .is_some_and(|l| l.branch == branch && l.class == class)
                         })
                         .and_then(Option::take);
-                    traces.push(match lead.and_then(|l| ctx.resume(l, None)) {
-                        Some(t) => t,
-                        None => run_branch(robot, arm, wrist, &pose, branch, class, opts),
+                    runs.push(match lead.and_then(|l| ctx.handover(l, None)) {
+                        Some(handed) => Ok(handed),
+                        None => Err(run_branch(robot, arm, wrist, &pose, branch, class, opts)),
                     });
                 }
             }
+            let mut going = true;
+            while going {
+                going = false;
+                for (run, goes_on) in runs.iter_mut().filter_map(|r| r.as_mut().ok()) {
+                    if *goes_on {
+                        *goes_on = ctx.step(run);
+                        going |= *goes_on;
+                    }
+                }
+            }
+            let mut traces: Vec<BranchTrace> = runs
+                .into_iter()
+                .map(|r| r.map_or_else(|t| t, |(run, _)| ctx.finish(run)))
+                .collect();
             if opts.warm_start {
                 let rerun = |branch, class, p_f0: &Vector3<f64>| {
                     prepared
@@ -683,24 +720,6 @@ where
 }
 
 /// Writes the class's first wrist solution for the current forearm into `q`.
-fn set_wrist<W: WristInverse + ?Sized>(
-    wrist: &W,
-    q: &mut [f64],
-    r_f: &Matrix3<f64>,
-    r_target: &Matrix3<f64>,
-    class: OffsetClass,
-) -> Result<Vec<WristSolution>, IkError> {
-    let sols = wrist.solve_class(&(r_f.transpose() * r_target), class)?;
-    if let Some(s) = sols.first() {
-        for (&j, &v) in wrist.joints().iter().zip(&s.angles) {
-            q[j] = v;
-        }
-    }
-    Ok(sols)
-}
-
-/// Writes the class's first wrist solution for the current forearm into `q` (as
-/// [`set_wrist`], without the others).
 fn set_first_wrist<W: WristInverse + ?Sized>(
     wrist: &W,
     q: &mut [f64],
@@ -919,53 +938,30 @@ where
 {
     /// Iterates `run` until it ends (its outcome set, or the iteration cap).
     fn iterate(&self, run: &mut Progress) {
+        while self.step(run) {}
+    }
+
+    /// One iteration of `run`; `false` once it has ended (its outcome set, or the iteration
+    /// cap reached).
+    fn step(&self, run: &mut Progress) -> bool {
         let (robot, arm, wrist, opts) = (self.robot, self.arm, self.wrist, self.opts);
         let (r_t, p_t) = split(self.pose);
         let (branch, class) = (run.trace.branch, run.trace.class);
         let trace = &mut run.trace;
-        while trace.cpe.len() < opts.max_iterations {
-            let iteration = trace.cpe.len() + 1;
-            // Newton step if close enough, otherwise a fixed-point step.
-            let mut next = None;
-            if let (Some(threshold), Some(s)) = (run.newton, run.state.as_ref())
-                && s.cpe < threshold
-            {
-                run.work.copy_from_slice(&run.q);
-                let e = p_t - s.p_hand;
-                let ok = set_first_wrist(wrist, &mut run.work, &s.r_f, &r_t, class).is_ok();
-                match newton_arm_step(robot, arm, &run.work, &e).filter(|_| ok) {
-                    Some(x) => {
-                        match evaluate(
-                            robot,
-                            arm,
-                            wrist,
-                            &mut run.work,
-                            &x,
-                            (&r_t, &p_t),
-                            class,
-                            opts.offset_mode,
-                        ) {
-                            Ok(n) if n.cpe < s.cpe => {
-                                trace.newton_steps += 1;
-                                next = Some(n);
-                            }
-                            _ => run.newton = None,
-                        }
-                    }
-                    None => run.newton = None,
-                }
-            }
-            let next = match next {
-                Some(n) => n,
-                None => {
-                    let x = match arm.solve_branch(&run.p_f, branch) {
-                        Ok(x) => x,
-                        Err(e) => {
-                            trace.outcome = failure(e, iteration);
-                            break;
-                        }
-                    };
-                    run.work.copy_from_slice(&run.q);
+        if trace.cpe.len() >= opts.max_iterations {
+            return false;
+        }
+        let iteration = trace.cpe.len() + 1;
+        // Newton step if close enough, otherwise a fixed-point step.
+        let mut next = None;
+        if let (Some(threshold), Some(s)) = (run.newton, run.state.as_ref())
+            && s.cpe < threshold
+        {
+            run.work.copy_from_slice(&run.q);
+            let e = p_t - s.p_hand;
+            let ok = set_first_wrist(wrist, &mut run.work, &s.r_f, &r_t, class).is_ok();
+            match newton_arm_step(robot, arm, &run.work, &e).filter(|_| ok) {
+                Some(x) => {
                     match evaluate(
                         robot,
                         arm,
@@ -976,56 +972,87 @@ where
                         class,
                         opts.offset_mode,
                     ) {
-                        Ok(n) => n,
-                        Err(e) => {
-                            trace.outcome = failure(e, iteration);
-                            break;
+                        Ok(n) if n.cpe < s.cpe => {
+                            trace.newton_steps += 1;
+                            next = Some(n);
                         }
+                        _ => run.newton = None,
                     }
                 }
-            };
-            let prev = trace.cpe.last().copied();
-            trace.cpe.push(next.cpe);
-            if let Some(e) = next.orientation_error {
-                trace.orientation_error.push(e);
-            }
-            std::mem::swap(&mut run.q, &mut run.work);
-            run.p_f = p_t - next.r_f * next.offset;
-            let cpe = next.cpe;
-            run.state = Some(next);
-            if cpe < opts.tolerance {
-                trace.outcome = BranchOutcome::Converged;
-                break;
-            }
-            if let Some(prev) = prev {
-                run.growth = if cpe > prev { run.growth + 1 } else { 0 };
-                run.slow = if cpe > opts.stagnation_ratio * prev {
-                    run.slow + 1
-                } else {
-                    0
-                };
-                if run.growth >= opts.divergence_window
-                    || cpe > 100.0 * trace.cpe[0].max(opts.tolerance)
-                {
-                    trace.outcome = BranchOutcome::Diverged;
-                    break;
-                }
-                if run.slow >= opts.stagnation_window {
-                    trace.outcome = BranchOutcome::Stagnated;
-                    break;
-                }
+                None => run.newton = None,
             }
         }
+        let next = match next {
+            Some(n) => n,
+            None => {
+                let x = match arm.solve_branch(&run.p_f, branch) {
+                    Ok(x) => x,
+                    Err(e) => {
+                        trace.outcome = failure(e, iteration);
+                        return false;
+                    }
+                };
+                run.work.copy_from_slice(&run.q);
+                match evaluate(
+                    robot,
+                    arm,
+                    wrist,
+                    &mut run.work,
+                    &x,
+                    (&r_t, &p_t),
+                    class,
+                    opts.offset_mode,
+                ) {
+                    Ok(n) => n,
+                    Err(e) => {
+                        trace.outcome = failure(e, iteration);
+                        return false;
+                    }
+                }
+            }
+        };
+        let prev = trace.cpe.last().copied();
+        trace.cpe.push(next.cpe);
+        if let Some(e) = next.orientation_error {
+            trace.orientation_error.push(e);
+        }
+        std::mem::swap(&mut run.q, &mut run.work);
+        run.p_f = p_t - next.r_f * next.offset;
+        let cpe = next.cpe;
+        run.state = Some(next);
+        if cpe < opts.tolerance {
+            trace.outcome = BranchOutcome::Converged;
+            return false;
+        }
+        if let Some(prev) = prev {
+            run.growth = if cpe > prev { run.growth + 1 } else { 0 };
+            run.slow = if cpe > opts.stagnation_ratio * prev {
+                run.slow + 1
+            } else {
+                0
+            };
+            if run.growth >= opts.divergence_window
+                || cpe > 100.0 * trace.cpe[0].max(opts.tolerance)
+            {
+                trace.outcome = BranchOutcome::Diverged;
+                return false;
+            }
+            if run.slow >= opts.stagnation_window {
+                trace.outcome = BranchOutcome::Stagnated;
+                return false;
+            }
+        }
+        true
     }
 
-    /// The run that the prepared articulated loop led ([`PreparedIteration::leading`]): its
-    /// fixed-point iterations as they were, then, if it goes on, this iteration's own steps
-    /// (the Newton tail) from its last state. The state is re-evaluated here through the
-    /// robot's forearm chain and must reproduce the loop's last CPE (to 1e-12 m + 1e-6
+    /// The run that the prepared articulated loop led ([`PreparedIteration::leading`]), with
+    /// its fixed-point iterations as they were, ready for this iteration's own steps (the
+    /// Newton tail) from its last state, and whether it goes on. The state is re-evaluated
+    /// here through the robot's forearm chain and must reproduce the loop's last CPE (to 1e-12 m + 1e-6
     /// relative); a failure's reason is this iteration's own at the same point. `None` (the
     /// caller runs the branch itself) where either does not hold, which only round-off at a
     /// threshold can cause.
-    fn resume(&self, lead: Leading, start: Option<&Vector3<f64>>) -> Option<BranchTrace> {
+    fn handover(&self, lead: Leading, start: Option<&Vector3<f64>>) -> Option<(Progress, bool)> {
         let (robot, arm, wrist, opts) = (self.robot, self.arm, self.wrist, self.opts);
         let (r_t, p_t) = split(self.pose);
         let (branch, class) = (lead.branch, lead.class);
@@ -1080,7 +1107,7 @@ where
                 failure(err, iteration)
             }
         };
-        let mut run = Progress {
+        let run = Progress {
             trace: BranchTrace {
                 branch,
                 class,
@@ -1100,7 +1127,13 @@ where
             slow: lead.slow,
             state,
         };
-        if lead.outcome.is_none() {
+        Some((run, lead.outcome.is_none()))
+    }
+
+    /// [`Run::handover`], then the run to its end and its trace.
+    fn resume(&self, lead: Leading, start: Option<&Vector3<f64>>) -> Option<BranchTrace> {
+        let (mut run, goes_on) = self.handover(lead, start)?;
+        if goes_on {
             self.iterate(&mut run);
         }
         Some(self.finish(run))
@@ -1121,30 +1154,36 @@ where
         };
         let r_t = rotation(pose);
         let class = trace.class;
-        let sols = set_wrist(wrist, &mut q, &state.r_f, &r_t, class);
-        if trace.outcome != BranchOutcome::Converged {
-            trace.last_joints = Some(q);
-            return trace;
-        }
-        match sols {
-            Ok(sols) => {
-                for s in sols {
-                    let mut qq = q.clone();
-                    for (&j, &v) in wrist.joints().iter().zip(&s.angles) {
-                        qq[j] = v;
-                    }
-                    let sol = verify(robot, pose, qq, trace.cpe.len(), Method::Iterative);
-                    if sol.position_error <= opts.accept_tolerance
-                        && sol.orientation_error <= opts.accept_tolerance
-                    {
-                        trace.solutions.push(sol);
-                    }
+        let converged = trace.outcome == BranchOutcome::Converged;
+        let iterations = trace.cpe.len();
+        let joints = wrist.joints();
+        let mut first = None;
+        let mut verified = Vec::new();
+        let visited = wrist.visit_class(&(state.r_f.transpose() * r_t), class, &mut |angles| {
+            first.get_or_insert(angles);
+            if converged {
+                let mut qq = q.clone();
+                for (&j, &v) in joints.iter().zip(&angles) {
+                    qq[j] = v;
+                }
+                let sol = verify(robot, pose, qq, iterations, Method::Iterative);
+                if sol.position_error <= opts.accept_tolerance
+                    && sol.orientation_error <= opts.accept_tolerance
+                {
+                    verified.push(sol);
                 }
             }
-            Err(e) => {
-                let iteration = trace.cpe.len();
-                trace.outcome = failure(e, iteration);
+        });
+        // The last joints carry the class's first wrist solution.
+        if let Some(angles) = first {
+            for (&j, &v) in joints.iter().zip(&angles) {
+                q[j] = v;
             }
+        }
+        match visited {
+            Ok(()) => trace.solutions = verified,
+            Err(e) if converged => trace.outcome = failure(e, iterations),
+            Err(_) => {}
         }
         trace.last_joints = Some(q);
         trace

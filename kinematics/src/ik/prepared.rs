@@ -486,7 +486,7 @@ impl<'a> PreparedIteration<'a> {
         pose: &Matrix4<f64>,
         opts: &IterativeOptions,
         switch: f64,
-    ) -> Option<Vec<Leading>> {
+    ) -> Option<[Option<Leading>; 2 * MAX_BRANCHES]> {
         let mut list = [(0usize, OffsetClass::Principal); 2 * MAX_BRANCHES];
         let mut n = 0;
         for branch in 0..self.branch_count() {
@@ -515,8 +515,7 @@ impl<'a> PreparedIteration<'a> {
                 b[(r, 0)] * start.x + b[(r, 1)] * start.y + b[(r, 2)] * start.z + b[(r, 3)]
             });
         }
-        self.lead(pose, opts, switch, &[(branch, class)], &[w])?
-            .pop()
+        self.lead(pose, opts, switch, &[(branch, class)], &[w])?[0].take()
     }
 
     /// The leading phase of `list`'s runs (from `starts`, loop frame, where given).
@@ -527,7 +526,7 @@ impl<'a> PreparedIteration<'a> {
         switch: f64,
         list: &[(usize, OffsetClass)],
         starts: &[[f64; 3]],
-    ) -> Option<Vec<Leading>> {
+    ) -> Option<[Option<Leading>; 2 * MAX_BRANCHES]> {
         let Loop::Articulated {
             l1, c0, inv_2l3, ..
         } = self.parts.kind
@@ -536,7 +535,13 @@ impl<'a> PreparedIteration<'a> {
         };
         let t = self.target(pose);
         let n = list.len().min(2 * MAX_BRANCHES);
-        let mut history: Vec<Vec<f64>> = (0..n).map(|_| Vec::with_capacity(8)).collect();
+        let mut history: [Vec<f64>; 2 * MAX_BRANCHES] = std::array::from_fn(|i| {
+            if i < n {
+                Vec::with_capacity(8)
+            } else {
+                Vec::new()
+            }
+        });
         let mut states =
             [RunState::new(&t, 0, OffsetClass::Principal, self.parts.l); 2 * MAX_BRANCHES];
         let g = lanes::Articulated { l1, c0, inv_2l3 };
@@ -548,24 +553,22 @@ impl<'a> PreparedIteration<'a> {
             opts,
             switch,
             starts,
-            &mut history,
+            &mut history[..n],
             &mut states[..n],
         );
-        Some(
-            states[..n]
-                .iter()
-                .zip(history)
-                .map(|(st, cpe)| Leading {
-                    branch: st.run.branch,
-                    class: st.run.class,
-                    outcome: (!st.switched).then_some(st.run.outcome),
-                    growth: st.growth,
-                    slow: st.slow,
-                    q: (!cpe.is_empty()).then(|| self.arm_joints(&st.x).0),
-                    cpe,
-                })
-                .collect(),
-        )
+        let mut out: [Option<Leading>; 2 * MAX_BRANCHES] = std::array::from_fn(|_| None);
+        for ((o, st), cpe) in out.iter_mut().zip(&states[..n]).zip(history) {
+            *o = Some(Leading {
+                branch: st.run.branch,
+                class: st.run.class,
+                outcome: (!st.switched).then_some(st.run.outcome),
+                growth: st.growth,
+                slow: st.slow,
+                q: (!cpe.is_empty()).then(|| self.arm_joints(&st.x).0),
+                cpe,
+            });
+        }
+        Some(out)
     }
 
     /// The runs of `list`, each to its end. The articulated loop evaluates them as lanes

@@ -584,6 +584,32 @@ impl WristGeometry {
         }
     }
 
+    /// Calls `visit` with each of [`WristGeometry::solve_class`]'s solutions, in its order,
+    /// without building the vector; same errors.
+    pub fn visit_class(
+        &self,
+        f_r_last: &Matrix3<f64>,
+        class: OffsetClass,
+        visit: &mut dyn FnMut([f64; 3]),
+    ) -> Result<(), IkError> {
+        match self {
+            WristGeometry::Duj(w) => {
+                let f_r_h = w.hand_rotation(f_r_last);
+                check_finite(&f_r_h)?;
+                let p = duj_principal(&f_r_h)?;
+                for angles in duj_class_from_principal(&p, class) {
+                    visit(angles);
+                }
+            }
+            WristGeometry::Spherical(_) => {
+                for s in self.solve_class(f_r_last, class)? {
+                    visit(s.angles);
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// The first of [`WristGeometry::solve_class`]'s solutions (the same angles), without
     /// building the others; same errors.
     pub fn first_of_class(

@@ -800,6 +800,7 @@ fn arm_part_of_step(j: &[f64; 36], arm: [usize; 3], e: &Vector3<f64>) -> Option<
 
 /// `m⁻¹` by the adjugate, if `|det m|` is at least `1e-8` of the product of `m`'s column
 /// norms (Hadamard's bound on `|det m|`: a scale-free test that `m` is far from singular).
+#[inline]
 fn inverse3(m: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
     let cof =
         |r0: usize, r1: usize, c0: usize, c1: usize| m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0];
@@ -821,6 +822,7 @@ fn inverse3(m: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
     Some(adj.map(|row| row.map(|v| v * inv)))
 }
 
+#[inline]
 fn mul3(x: &[[f64; 3]; 3], y: &[[f64; 3]; 3]) -> [[f64; 3]; 3] {
     std::array::from_fn(|r| {
         std::array::from_fn(|k| x[r][0] * y[0][k] + x[r][1] * y[1][k] + x[r][2] * y[2][k])

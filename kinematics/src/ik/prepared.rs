@@ -585,6 +585,21 @@ impl<'a> PreparedIteration<'a> {
     ) {
         let mut states =
             [RunState::new(t, 0, OffsetClass::Principal, self.parts.l); 2 * MAX_BRANCHES];
+        let n = self.run_states(t, list, opts, &mut states);
+        for (o, st) in out.iter_mut().zip(&states[..n]) {
+            *o = self.end(t, *st);
+        }
+    }
+
+    /// [`PreparedIteration::run_many`] without the converged runs' finish: the ended states
+    /// of `list`'s runs in `states`; returns how many.
+    fn run_states(
+        &self,
+        t: &Target,
+        list: &[(usize, OffsetClass)],
+        opts: &IterativeOptions,
+        states: &mut [RunState; 2 * MAX_BRANCHES],
+    ) -> usize {
         let n = list.len().min(states.len());
         match self.parts.kind {
             Loop::Articulated {
@@ -618,9 +633,7 @@ impl<'a> PreparedIteration<'a> {
                 }
             }
         }
-        for (o, st) in out.iter_mut().zip(&states[..n]) {
-            *o = self.end(t, *st);
-        }
+        n
     }
 
     /// One iteration of `st`'s run on the chain loop; `false` once the run has ended (its
@@ -733,6 +746,19 @@ impl<'a> PreparedIteration<'a> {
     /// Arm joints of the converged run and the class's two wrist twins.
     fn finish(&self, t: &Target, x: &[f64; 6], class: OffsetClass) -> Option<[[f64; 6]; 2]> {
         let (q, f_r_0) = self.arm_joints(x);
+        self.wrist_twins(t, q, f_r_0, class)
+    }
+
+    /// [`PreparedIteration::finish`] from the run's arm joints `q` and reference `F_R_0`
+    /// ([`PreparedIteration::arm_joints`]).
+    #[inline(always)]
+    fn wrist_twins(
+        &self,
+        t: &Target,
+        q: [f64; 6],
+        f_r_0: Option<Matrix3<f64>>,
+        class: OffsetClass,
+    ) -> Option<[[f64; 6]; 2]> {
         let f_r_h = f_r_0.map(|r| r * t.r_h);
         let f_r_h = match f_r_h {
             Some(r) => r,
@@ -1182,37 +1208,116 @@ impl<'a> PreparedSolver<'a> {
         seed: &[f64],
         cert: &Certified,
     ) -> Option<Solution> {
-        let set = self.certified_runs(valid, cert)?;
-        self.nearest_in(&valid.matrix(), &set, seed)
+        self.nearest_pruned(valid, seed, cert, None)?
     }
 
-    /// The runs of every contracting branch when `cert` settles every branch and they all
-    /// converged (then their solutions are every solution); `None` otherwise.
-    fn certified_runs(&self, valid: &ValidPose, cert: &Certified) -> Option<RunSet> {
+    /// The FK-verified nearest (to `seed`, [`solutions::seed_distance`]) of the certified
+    /// runs' solutions — every solution, when `cert` settles every branch and every run
+    /// converges; `None` where that does not apply, `Some(None)` if the nearest fails its FK
+    /// check. With `shortcut = Some(((branch, class), d))`, that run's nearer twin is returned
+    /// instead if it is verified and within `d` of the seed ([`solutions::distance`]).
+    ///
+    /// Only the runs that can hold the nearest are finished (wrist solved): a run's arm joints
+    /// alone give a lower bound on the distance of both its twins (the wrist terms left out of
+    /// the sum of squares), so runs are finished in the order of that bound until it exceeds
+    /// the best distance found; the others cannot be nearer. Ties go to the first run and
+    /// twin in branch order, as without the pruning.
+    fn nearest_pruned(
+        &self,
+        valid: &ValidPose,
+        seed: &[f64],
+        cert: &Certified,
+        shortcut: Option<((usize, OffsetClass), f64)>,
+    ) -> Option<Option<Solution>> {
         if self.widens || !cert.all || cert.count == 0 {
             return None;
         }
-        let target = self.iteration.target(&valid.matrix());
-        let set = self
-            .iteration
-            .iterate_masked(&target, cert.mask, &self.opts);
-        (2 * set.converged() == cert.count).then_some(set)
-    }
-
-    /// The FK-verified solution of `set` nearest to `seed`.
-    fn nearest_in(&self, pose: &Matrix4<f64>, set: &RunSet, seed: &[f64]) -> Option<Solution> {
-        let robot = self.iteration.robot;
-        let mut best: Option<(&[f64; 6], usize, f64)> = None;
-        for r in set.runs() {
-            for q in &r.joints {
-                let d = solutions::seed_distance(robot, q, seed);
-                if best.is_none_or(|b| d < b.2) {
-                    best = Some((q, r.iterations, d));
+        let it = &self.iteration;
+        let robot = it.robot;
+        let pose = &valid.matrix();
+        let t = it.target(pose);
+        let mut list = [(0usize, OffsetClass::Principal); 2 * MAX_BRANCHES];
+        let mut n = 0;
+        for branch in 0..it.branch_count() {
+            for (ci, class) in OffsetClass::BOTH.into_iter().enumerate() {
+                if cert.mask & (1 << (2 * branch + ci)) != 0 {
+                    list[n] = (branch, class);
+                    n += 1;
                 }
             }
         }
-        let (q, iterations, _) = best?;
-        self.accepted(pose, q, iterations)
+        let mut states =
+            [RunState::new(&t, 0, OffsetClass::Principal, it.parts.l); 2 * MAX_BRANCHES];
+        let n = it.run_states(&t, &list[..n], &self.opts, &mut states);
+        if 2 * n != cert.count
+            || states[..n]
+                .iter()
+                .any(|st| st.failed || st.run.outcome != RunOutcome::Converged)
+        {
+            return None;
+        }
+        // (bound, run index, arm joints, F_R_0) per run.
+        let mut order: [(f64, usize, [f64; 6], Option<Matrix3<f64>>); 2 * MAX_BRANCHES] =
+            [(0.0, 0, [0.0; 6], None); 2 * MAX_BRANCHES];
+        for (i, st) in states[..n].iter().enumerate() {
+            let (q, f_r_0) = it.arm_joints(&st.x);
+            let mut arm_only = q;
+            for &j in &it.parts.wrist_joints {
+                arm_only[j] = seed[j];
+            }
+            order[i] = (
+                solutions::seed_distance(robot, &arm_only, seed),
+                i,
+                q,
+                f_r_0,
+            );
+        }
+        // Best so far: (distance, run, twin, joints).
+        let mut best: Option<(f64, usize, usize, [f64; 6])> = None;
+        let consider =
+            |best: &mut Option<(f64, usize, usize, [f64; 6])>, i: usize, twins: &[[f64; 6]; 2]| {
+                for (k, q) in twins.iter().enumerate() {
+                    let d = solutions::seed_distance(robot, q, seed);
+                    if best.is_none_or(|b| (d, i, k) < (b.0, b.1, b.2)) {
+                        *best = Some((d, i, k, *q));
+                    }
+                }
+            };
+        let mut done = [false; 2 * MAX_BRANCHES];
+        if let Some(((branch, class), d)) = shortcut
+            && let Some(i) = (0..n).find(|&i| list[i] == (branch, class))
+        {
+            let (_, _, q, f_r_0) = order[i];
+            let twins = it.wrist_twins(&t, q, f_r_0, class)?;
+            let [a, b] = &twins;
+            let nearer = if solutions::seed_distance(robot, a, seed)
+                <= solutions::seed_distance(robot, b, seed)
+            {
+                a
+            } else {
+                b
+            };
+            if let Some(s) = self.accepted(pose, nearer, states[i].run.iterations)
+                && solutions::distance(robot, &s.joints, seed) <= d
+            {
+                return Some(Some(s));
+            }
+            consider(&mut best, i, &twins);
+            done[i] = true;
+        }
+        order[..n].sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+        for &(bound, i, q, f_r_0) in &order[..n] {
+            if best.is_some_and(|b| bound > b.0) {
+                break;
+            }
+            if done[i] {
+                continue;
+            }
+            let twins = it.wrist_twins(&t, q, f_r_0, list[i].1)?;
+            consider(&mut best, i, &twins);
+        }
+        let (_, i, _, q) = best?;
+        Some(self.accepted(pose, &q, states[i].run.iterations))
     }
 
     /// The driver's prepared nearest ([`crate::ik::solver::solve_nearest_with`] with default
@@ -1232,21 +1337,14 @@ impl<'a> PreparedSolver<'a> {
         shortcut: f64,
     ) -> Option<Solution> {
         let cert = self.certified(valid).ok()??;
-        if !self.tracking(valid, seed)
-            && let Some(set) = self.certified_runs(valid, &cert)
-        {
-            let pose = &valid.matrix();
-            if let Some((branch, class)) = self.seed_branch(seed)
-                && let Some(run) = set
-                    .runs()
-                    .iter()
-                    .find(|r| r.branch == branch && r.class == class)
-                && let Some(s) = self.seed_twin(pose, run, seed)
-                && solutions::distance(self.iteration.robot, &s.joints, seed) <= shortcut
-            {
-                return Some(s);
+        if !self.tracking(valid, seed) {
+            let own = self
+                .seed_branch(seed)
+                .filter(|&(b, _)| cert.mask & (0b11 << (2 * b)) != 0)
+                .map(|bc| (bc, shortcut));
+            if let Some(answer) = self.nearest_pruned(valid, seed, &cert, own) {
+                return answer;
             }
-            return self.nearest_in(pose, &set, seed);
         }
         if let Some(s) = self.seed_run(valid, seed, &cert)
             && solutions::distance(self.iteration.robot, &s.joints, seed) <= shortcut

@@ -1257,8 +1257,8 @@ impl<'a> PreparedSolver<'a> {
             return None;
         }
         // (bound, run index, arm joints, F_R_0) per run.
-        let mut order: [(f64, usize, [f64; 6], Option<Matrix3<f64>>); 2 * MAX_BRANCHES] =
-            [(0.0, 0, [0.0; 6], None); 2 * MAX_BRANCHES];
+        type Candidate = (f64, usize, [f64; 6], Option<Matrix3<f64>>);
+        let mut order: [Candidate; 2 * MAX_BRANCHES] = [(0.0, 0, [0.0; 6], None); 2 * MAX_BRANCHES];
         for (i, st) in states[..n].iter().enumerate() {
             let (q, f_r_0) = it.arm_joints(&st.x);
             let mut arm_only = q;

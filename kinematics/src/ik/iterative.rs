@@ -32,9 +32,9 @@
 //! `J Δq = [e; 0]` with the robot's 6×6 Jacobian at the current joints (`e` the position
 //! residual, zero angular velocity; the arm part by the Schur complement of the wrist's
 //! angular 3×3 block, the full LU where that block is ill-conditioned), move the arm joints
-//! by their part of `Δq`, and re-solve the wrist in closed form. That is Newton's method on `g(x) = p_hand(x) − B_P_last` for the
-//! arm variables `x`, with `∂g/∂x` the Schur complement of the wrist's rotational block; it
-//! converges quadratically. A Newton step that does not decrease CPE is discarded and the
+//! by their part of `Δq`, and re-solve the wrist in closed form. That is Newton's method on
+//! `g(x) = p_hand(x) − B_P_last` for the arm variables `x`, with `∂g/∂x` the Schur complement
+//! of the wrist's rotational block; it converges quadratically. A Newton step that does not decrease CPE is discarded and the
 //! branch continues by fixed-point steps.
 //!
 //! Measured (`tests/ik_convergence.rs`, `newton_tail_savings`: 100 random Table-1 poses per
@@ -59,10 +59,12 @@
 //!
 //! # The articulated arm's fixed-point phase
 //! [`iterate`] (the robot's own `[ik]` arm and wrist, [`OffsetMode::Bisector`]) on an
-//! articulated offset-DUJ robot runs the fixed-point steps of every (branch, class) on the
+//! articulated offset-DUJ robot (its prepared iteration from the robot's cache,
+//! [`PreparedIteration::for_robot`]) runs the fixed-point steps of every (branch, class) on the
 //! prepared trig-free loop ([`crate::ik::prepared`], all runs evaluated together as lanes)
 //! until each run ends or its CPE falls below the Newton threshold, then goes on from there
-//! with this module's own steps (the Newton tail, the stopping tests, the restarts, the FK
+//! with this module's own steps (the Newton tail, stepped for all runs in lockstep; the
+//! stopping tests; the restarts, each led by one lane from its restart point; the FK
 //! checks). It is the same iteration: the hand-over state is re-evaluated through the robot's
 //! forearm chain and must reproduce the loop's last CPE, failures carry this module's own
 //! reasons, and a test compares every trace with [`iterate_with`] on the same arm and wrist
@@ -388,61 +390,8 @@ pub(crate) fn iterate_valid(
         && let Ok(prepared) = PreparedIteration::for_robot(robot)
     {
         check_options(opts)?;
-        let pose = valid.matrix();
-        let switch = opts.newton_threshold.unwrap_or(0.0);
-        if let Some(mut leads) = prepared.leading(&pose, opts, switch) {
-            let ctx = Run {
-                robot,
-                arm,
-                wrist,
-                pose: &pose,
-                opts,
-            };
-            // Every run handed over first, then their Newton tails stepped in lockstep (one
-            // step of each run still going per round: the same steps as one run at a time,
-            // so the same traces, but independent runs' long dependency chains overlap).
-            let mut runs = Vec::with_capacity(arm.branch_count() * wrist.classes().len());
-            for branch in 0..arm.branch_count() {
-                for &class in wrist.classes() {
-                    let lead = leads
-                        .iter_mut()
-                        .find(|l| {
-                            l.as_ref()
-                                .is_some_and(|l| l.branch == branch && l.class == class)
-                        })
-                        .and_then(Option::take);
-                    runs.push(match lead.and_then(|l| ctx.handover(l, None)) {
-                        Some(handed) => Ok(handed),
-                        None => Err(run_branch(robot, arm, wrist, &pose, branch, class, opts)),
-                    });
-                }
-            }
-            let mut going = true;
-            while going {
-                going = false;
-                for (run, goes_on) in runs.iter_mut().filter_map(|r| r.as_mut().ok()) {
-                    if *goes_on {
-                        *goes_on = ctx.step(run);
-                        going |= *goes_on;
-                    }
-                }
-            }
-            let mut traces: Vec<BranchTrace> = runs
-                .into_iter()
-                .map(|r| r.map_or_else(|t| t, |(run, _)| ctx.finish(run)))
-                .collect();
-            if opts.warm_start {
-                let rerun = |branch, class, p_f0: &Vector3<f64>| {
-                    prepared
-                        .leading_from(&pose, opts, switch, (branch, class), p_f0)
-                        .and_then(|l| ctx.resume(l, Some(p_f0)))
-                        .unwrap_or_else(|| {
-                            run_branch_from(robot, arm, wrist, &pose, branch, class, opts, p_f0)
-                        })
-                };
-                warm_restarts(robot, arm, wrist, &pose, &mut traces, rerun);
-            }
-            return Ok(IterativeResult { traces });
+        if let Some(result) = iterate_led(robot, arm, wrist, &prepared, &valid.matrix(), opts) {
+            return Ok(result);
         }
     }
     iterate_with_valid(robot, arm, wrist, valid, opts)
@@ -461,6 +410,72 @@ pub(crate) fn geometry(
             WristGeometry::from_robot(robot)?,
         ))),
     }
+}
+
+/// [`iterate_valid`] with the fixed-point phase on the robot's prepared articulated loop (see
+/// the module docs); `None` if the loop is not the articulated one. `opts` must be checked.
+fn iterate_led(
+    robot: &dyn Kinematics,
+    arm: &ArmGeometry,
+    wrist: &WristGeometry,
+    prepared: &PreparedIteration<'_>,
+    pose: &Matrix4<f64>,
+    opts: &IterativeOptions,
+) -> Option<IterativeResult> {
+    let switch = opts.newton_threshold.unwrap_or(0.0);
+    let mut leads = prepared.leading(pose, opts, switch)?;
+    let ctx = Run {
+        robot,
+        arm,
+        wrist,
+        pose,
+        opts,
+    };
+    // Every run handed over first, then their Newton tails stepped in lockstep (one step of
+    // each run still going per round: the same steps as one run at a time, so the same
+    // traces, but independent runs' long dependency chains overlap).
+    let mut runs = Vec::with_capacity(arm.branch_count() * wrist.classes().len());
+    for branch in 0..arm.branch_count() {
+        for &class in wrist.classes() {
+            let lead = leads
+                .iter_mut()
+                .find(|l| {
+                    l.as_ref()
+                        .is_some_and(|l| l.branch == branch && l.class == class)
+                })
+                .and_then(Option::take);
+            runs.push(match lead.and_then(|l| ctx.handover(l, None)) {
+                Some(handed) => Ok(handed),
+                None => Err(run_branch(robot, arm, wrist, pose, branch, class, opts)),
+            });
+        }
+    }
+    let mut going = true;
+    while going {
+        going = false;
+        for (run, goes_on) in runs.iter_mut().filter_map(|r| r.as_mut().ok()) {
+            if *goes_on {
+                *goes_on = ctx.step(run);
+                going |= *goes_on;
+            }
+        }
+    }
+    let mut traces: Vec<BranchTrace> = runs
+        .into_iter()
+        .map(|r| r.map_or_else(|t| t, |(run, _)| ctx.finish(run)))
+        .collect();
+    if opts.warm_start {
+        let rerun = |branch, class, p_f0: &Vector3<f64>| {
+            prepared
+                .leading_from(pose, opts, switch, (branch, class), p_f0)
+                .and_then(|l| ctx.resume(l, Some(p_f0)))
+                .unwrap_or_else(|| {
+                    run_branch_from(robot, arm, wrist, pose, branch, class, opts, p_f0)
+                })
+        };
+        warm_restarts(robot, arm, wrist, pose, &mut traces, rerun);
+    }
+    Some(IterativeResult { traces })
 }
 
 /// [`iterate`] with explicit arm and wrist solvers (any [`ArmInverse`] / [`WristInverse`]).
@@ -547,6 +562,7 @@ const MAX_RESTARTS: usize = 3;
 /// length). The first rerun that converges replaces the failed trace; otherwise the failed
 /// trace keeps its outcome and, if it had no iterate, takes a rerun's last joints as a
 /// fallback seed.
+///
 /// `rerun(branch, class, p_f0)` runs one (branch, class) from `p_f0` ([`run_branch_from`],
 /// or the same run led by the prepared loop).
 fn warm_restarts<A, W, R>(

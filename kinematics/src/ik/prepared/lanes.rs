@@ -106,6 +106,7 @@ fn arm_failure(rho: f64, d: f64, m: f64) -> Option<Fail> {
 /// the last evaluation) to `out`. The runs start as eight lanes; whenever at most half of
 /// the lanes are still going, those go on as a kernel half as wide (no packed work spent on
 /// ended runs; the bits are the same, each lane being independent).
+///
 /// `starts[run]`, where `starts` has an entry for the run, replaces its zero-offset guess
 /// (the loop's frame, metres).
 ///

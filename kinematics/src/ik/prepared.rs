@@ -426,21 +426,29 @@ impl<'a> PreparedIteration<'a> {
     /// Only the runs whose mask bit `(2 branch + class index)` is set (`class index` 0 for
     /// principal, 1 for reversed), in (branch, class) order.
     fn iterate_masked(&self, target: &Target, mask: u8, opts: &IterativeOptions) -> RunSet {
+        let (list, len) = self.masked_list(mask);
         let mut set = RunSet {
             runs: [EMPTY_RUN; 2 * MAX_BRANCHES],
-            len: 0,
+            len,
         };
+        self.run_many(target, &list[..len], opts, &mut set.runs[..len]);
+        set
+    }
+
+    /// The (branch, class) runs whose mask bit `(2 branch + class index)` is set, in (branch,
+    /// class) order, and how many.
+    fn masked_list(&self, mask: u8) -> ([(usize, OffsetClass); 2 * MAX_BRANCHES], usize) {
         let mut list = [(0usize, OffsetClass::Principal); 2 * MAX_BRANCHES];
+        let mut len = 0;
         for branch in 0..self.branch_count() {
             for (ci, class) in OffsetClass::BOTH.into_iter().enumerate() {
                 if mask & (1 << (2 * branch + ci)) != 0 {
-                    list[set.len] = (branch, class);
-                    set.len += 1;
+                    list[len] = (branch, class);
+                    len += 1;
                 }
             }
         }
-        self.run_many(target, &list[..set.len], opts, &mut set.runs[..set.len]);
-        set
+        (list, len)
     }
 
     /// One (branch, class) run for `pose`. Errors: a bad pose or options, or a branch index
@@ -487,14 +495,7 @@ impl<'a> PreparedIteration<'a> {
         opts: &IterativeOptions,
         switch: f64,
     ) -> Option<[Option<Leading>; 2 * MAX_BRANCHES]> {
-        let mut list = [(0usize, OffsetClass::Principal); 2 * MAX_BRANCHES];
-        let mut n = 0;
-        for branch in 0..self.branch_count() {
-            for class in OffsetClass::BOTH {
-                list[n] = (branch, class);
-                n += 1;
-            }
-        }
+        let (list, n) = self.masked_list(u8::MAX);
         self.lead(pose, opts, switch, &list[..n], &[])
     }
 
@@ -545,15 +546,18 @@ impl<'a> PreparedIteration<'a> {
         let mut states =
             [RunState::new(&t, 0, OffsetClass::Principal, self.parts.l); 2 * MAX_BRANCHES];
         let g = lanes::Articulated { l1, c0, inv_2l3 };
+        let lanes = lanes::Lanes {
+            switch,
+            starts,
+            history: &mut history[..n],
+        };
         lanes::run(
             &g,
             &t,
             self.parts.l,
             &list[..n],
             opts,
-            switch,
-            starts,
-            &mut history[..n],
+            lanes,
             &mut states[..n],
         );
         let mut out: [Option<Leading>; 2 * MAX_BRANCHES] = std::array::from_fn(|_| None);
@@ -606,15 +610,18 @@ impl<'a> PreparedIteration<'a> {
                 l1, c0, inv_2l3, ..
             } => {
                 let g = lanes::Articulated { l1, c0, inv_2l3 };
+                let plain = lanes::Lanes {
+                    switch: 0.0,
+                    starts: &[],
+                    history: &mut [],
+                };
                 lanes::run(
                     &g,
                     t,
                     self.parts.l,
                     &list[..n],
                     opts,
-                    0.0,
-                    &[],
-                    &mut [],
+                    plain,
                     &mut states[..n],
                 );
             }
@@ -1236,16 +1243,7 @@ impl<'a> PreparedSolver<'a> {
         let robot = it.robot;
         let pose = &valid.matrix();
         let t = it.target(pose);
-        let mut list = [(0usize, OffsetClass::Principal); 2 * MAX_BRANCHES];
-        let mut n = 0;
-        for branch in 0..it.branch_count() {
-            for (ci, class) in OffsetClass::BOTH.into_iter().enumerate() {
-                if cert.mask & (1 << (2 * branch + ci)) != 0 {
-                    list[n] = (branch, class);
-                    n += 1;
-                }
-            }
-        }
+        let (list, n) = it.masked_list(cert.mask);
         let mut states =
             [RunState::new(&t, 0, OffsetClass::Principal, it.parts.l); 2 * MAX_BRANCHES];
         let n = it.run_states(&t, &list[..n], &self.opts, &mut states);

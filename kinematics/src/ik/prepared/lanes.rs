@@ -105,28 +105,22 @@ fn arm_failure(rho: f64, d: f64, m: f64) -> Option<Fail> {
 /// zero-offset guess `W₀ = P`, writing the ended states (outcome, forearm origin and arm of
 /// the last evaluation) to `out`. The runs start as eight lanes; whenever at most half of
 /// the lanes are still going, those go on as a kernel half as wide (no packed work spent on
-/// ended runs; the bits are the same, each lane being independent).
-///
-/// `starts[run]`, where `starts` has an entry for the run, replaces its zero-offset guess
-/// (the loop's frame, metres).
-///
-/// A run that goes on with a CPE below `switch` stops there, marked `switched` (its state is
-/// ready for the next iteration): the free iteration's Newton tail takes over
-/// ([`super::PreparedIteration::leading`]); `switch = 0` never stops a run. Each run's CPE
-/// after every successful evaluation is pushed to `history[run]`, where `history` has an
-/// entry for it (an empty slice records nothing).
-#[allow(clippy::too_many_arguments)]
+/// ended runs; the bits are the same, each lane being independent). `lanes` adds switching to
+/// the free iteration, other starts and CPE histories ([`Lanes`]).
 pub(super) fn run(
     g: &Articulated,
     t: &Target,
     l: f64,
     list: &[(usize, OffsetClass)],
     opts: &IterativeOptions,
-    switch: f64,
-    starts: &[[f64; 3]],
-    history: &mut [Vec<f64>],
+    lanes: Lanes<'_>,
     out: &mut [RunState],
 ) {
+    let Lanes {
+        switch,
+        starts,
+        history,
+    } = lanes;
     let ctx = Context { g, t, opts, switch };
     let n = list.len().min(LANES).min(out.len());
     let mut going = [0usize; LANES];
@@ -150,6 +144,20 @@ pub(super) fn run(
     if len > 0 {
         phase::<1>(&ctx, history, out, &mut going, len, 0);
     }
+}
+
+/// The options of one [`run`] call beyond the plain runs (all empty for those).
+pub(super) struct Lanes<'a> {
+    /// A run that goes on with a CPE below this stops there, marked `switched` (its state
+    /// ready for the next iteration): the free iteration's Newton tail takes over
+    /// ([`super::PreparedIteration::leading`]); `0` never stops a run.
+    pub switch: f64,
+    /// `starts[run]`, where `starts` has an entry for the run, replaces its zero-offset guess
+    /// (the loop's frame, metres).
+    pub starts: &'a [[f64; 3]],
+    /// Each run's CPE after every successful evaluation is pushed to `history[run]`, where
+    /// `history` has an entry for it (an empty slice records nothing).
+    pub history: &'a mut [Vec<f64>],
 }
 
 /// What every phase of one [`run`] call shares.

@@ -1218,12 +1218,7 @@ mod tests {
     #[test]
     fn arm_step_is_the_arm_part_of_the_full_solve() {
         let mut seed = 5u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            ((seed >> 11) as f64 / (1u64 << 53) as f64) * 2.0 - 1.0
-        };
+        let mut next = || crate::test_support::lcg(&mut seed);
         let mut fallbacks = 0;
         for k in 0..400 {
             let mut j: [f64; 36] = std::array::from_fn(|_| next());

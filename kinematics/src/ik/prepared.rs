@@ -1003,6 +1003,32 @@ struct Certified {
     all: bool,
 }
 
+impl Certified {
+    /// What the branch statuses settle: the contracting branches' runs (mask bits), the
+    /// branches known (contracting or unreachable), the solution count (4 per contracting
+    /// branch), and whether every branch is settled.
+    fn of(statuses: &[BranchStatus]) -> Certified {
+        let mut cert = Certified {
+            mask: 0,
+            known: [false; 4],
+            count: 0,
+            all: true,
+        };
+        for (b, s) in statuses.iter().enumerate() {
+            match s {
+                BranchStatus::Contracting { .. } => {
+                    cert.mask |= 0b11 << (2 * b);
+                    cert.known[b] = true;
+                    cert.count += 4;
+                }
+                BranchStatus::Unreachable => cert.known[b] = true,
+                BranchStatus::Inconclusive => cert.all = false,
+            }
+        }
+        cert
+    }
+}
+
 impl<'a> PreparedSolver<'a> {
     /// Prepares `robot`. Errors: [`IkError::Unsupported`] as [`CompleteSolver::new`] and
     /// [`PreparedIteration::new`] (an offset DUJ wrist on an arm the complete solver covers).
@@ -1064,23 +1090,7 @@ impl<'a> PreparedSolver<'a> {
                 &owned
             }
         };
-        let mut cert = Certified {
-            mask: 0,
-            known: [false; 4],
-            count: 0,
-            all: true,
-        };
-        for (b, s) in statuses.iter().enumerate() {
-            match s {
-                BranchStatus::Contracting { .. } => {
-                    cert.mask |= 0b11 << (2 * b);
-                    cert.known[b] = true;
-                    cert.count += 4;
-                }
-                BranchStatus::Unreachable => cert.known[b] = true,
-                BranchStatus::Inconclusive => cert.all = false,
-            }
-        }
+        let cert = Certified::of(statuses);
         Ok(cert.known.iter().any(|&k| k).then_some(cert))
     }
 
@@ -1400,18 +1410,7 @@ impl<'a> PreparedSolver<'a> {
         let Some(statuses) = self.complete.articulated_certificate_valid(&valid)? else {
             return Ok(None);
         };
-        let mut cert = Certified {
-            mask: 0,
-            known: [false; 4],
-            count: 0,
-            all: false,
-        };
-        for (b, s) in statuses.iter().enumerate() {
-            if matches!(s, BranchStatus::Contracting { .. }) {
-                cert.mask |= 0b11 << (2 * b);
-            }
-        }
-        Ok(self.seed_run(&valid, seed, &cert))
+        Ok(self.seed_run(&valid, seed, &Certified::of(&statuses)))
     }
 
     /// The articulated (arm branch, offset class) of `seed` (see

@@ -75,6 +75,8 @@ fn contains(robot: &dyn Kinematics, set: &[Solution], q: &[f64], tol: f64) -> bo
 struct Tally {
     poses: usize,
     polynomial: usize,
+    /// Polynomial poses with θ1 windows searched in 2-D.
+    windowed: usize,
     gave_up: usize,
     solutions: usize,
     oracle_uncertified: usize,
@@ -97,6 +99,7 @@ fn run(family: Family, n: usize, seed: u64) -> Tally {
                 assert_eq!(degree, articulated_poly::H_DEGREE);
                 assert!(new.certified && new.polynomial_gave_up.is_none());
                 t.polynomial += 1;
+                t.windowed += usize::from(new.polynomial_windows > 0);
             }
             Reduction::Subdivision => {
                 assert!(new.polynomial_gave_up.is_some());
@@ -168,6 +171,92 @@ fn polynomial_matches_subdivision_on_every_family() {
             // Uniform poses essentially never need the fallback.
             assert!(t.polynomial * 10 >= 9 * t.poses, "{t:?}");
         }
+    }
+}
+
+/// Poses that once cost the subdivision milliseconds, now certified by the polynomial path
+/// with the same solution set as the subdivision: two of the benchmark's random poses
+/// (four θ1 roots within 3e-5 rad, separated in 1-D by the third-order local series), and
+/// three nearly straight elbows (two solutions about to merge) whose θ1 windows are
+/// searched in 2-D (should the 1-D isolation one day separate them, the window count
+/// assertion is the one to revisit, not the solution sets).
+#[test]
+fn clustered_and_merging_roots_are_certified_by_the_polynomial_path() {
+    let r = robot("articulated-duj");
+    let solver = CompleteSolver::new(&r).unwrap();
+    let cases: [([f64; 6], bool); 5] = [
+        (
+            [
+                -1.794514003328478,
+                3.0228823641604663,
+                -0.23954381666189573,
+                -1.615360352056436,
+                1.668939920673533,
+                -1.4454378331348599,
+            ],
+            false,
+        ),
+        (
+            [
+                2.1945682154657575,
+                1.2674260479179607,
+                -0.2979903062871361,
+                -0.411327955194555,
+                1.6155871137677362,
+                -1.1318644431154379,
+            ],
+            false,
+        ),
+        (
+            [
+                -1.097186191872742,
+                2.918569976429062,
+                0.0007808995380510528,
+                -2.5731273136821873,
+                1.2256537223449175,
+                1.6133669064125336,
+            ],
+            true,
+        ),
+        (
+            [
+                2.926836736597945,
+                -1.1441961182070859,
+                2.541545414583247e-5,
+                2.6301794032826216,
+                -0.7620263238397422,
+                2.7702773070823463,
+            ],
+            true,
+        ),
+        (
+            [
+                0.7281202685499037,
+                -2.5217017487322537,
+                0.0,
+                FRAC_PI_2,
+                1.5561080318542695,
+                -2.477189273599496,
+            ],
+            true,
+        ),
+    ];
+    for (q, windowed) in cases {
+        let pose = r.fk(&q).unwrap();
+        let new = solver.solve(&pose).unwrap();
+        let old = solver.solve_subdivision(&pose).unwrap();
+        assert!(
+            matches!(new.reduction, Reduction::ThetaPolynomial { .. }) && new.certified,
+            "q = {q:?}: {:?}",
+            new.polynomial_gave_up
+        );
+        assert_eq!(new.polynomial_windows > 0, windowed, "q = {q:?}");
+        assert!(old.certified, "q = {q:?}");
+        assert_eq!(new.solutions.len(), old.solutions.len(), "q = {q:?}");
+        for s in &old.solutions {
+            assert!(contains(&r, &new.solutions, &s.joints, 1e-7), "q = {q:?}");
+        }
+        assert!(contains(&r, &new.solutions, &q, 1e-6), "q = {q:?}");
     }
 }
 

@@ -501,7 +501,10 @@ fn unreachable_and_bad_input_are_typed_errors() {
         // The message is Display text (issue 9: it printed `Polynomial { degree: 4 }`).
         Err(e @ IkError::Unreachable { .. }) => {
             let msg = e.to_string();
-            assert!(msg.contains("interval subdivision, certified"), "{msg}");
+            assert!(
+                msg.contains("complete solver (") && msg.contains(", certified)"),
+                "{msg}"
+            );
             assert!(!msg.contains('{'), "{msg}");
         }
         other => panic!("expected Unreachable, got {other:?}"),

@@ -69,7 +69,12 @@
 //! second-order terms kept; `sin_cos` within 2u). This matters: on the arcs `F` is of order
 //! `L⁴` while its Fourier coefficients are of order `ρ⁴`, so any evaluation through the global
 //! coefficients loses about 8 digits and cannot separate the close roots the narrow arcs hold.
-//! Both bounds are rigorous, and the smaller is kept.
+//! Both bounds are rigorous, and the smaller is kept. On an arc narrower than 1e-4 rad still
+//! undecided, `H` to `H'''` come from the same formulas on third-order Taylor series
+//! (`sharpen_deep`): near clustered roots the coefficients' `H''` and `H'''` carry errors of
+//! the coefficients' scale (about 1e-7 of it), which would force arcs far narrower than
+//! the roots' spacing (a benchmark pose with four roots within 3e-5 rad needed 1,290 arcs
+//! with them, 153 with the local ones).
 //!
 //! *Taylor bound.* The third derivative is bounded globally by `M3 = Σ k³ (|c_k| + |s_k| +
 //! err_k)` from the coefficients of `H` (products on fixed arrays, exact division by `C` twice
@@ -89,14 +94,20 @@
 //! the certain signs at the run's interior arc ends give. The caller polishes the root on
 //! the 2-D reduced system from the bracket's secant point and keeps the result only if it
 //! stays in the bracket (then it is the bracket's one root); otherwise θ1 is first refined
-//! by safeguarded Newton on `H` inside the bracket ([`refine_root`]). A piece narrower than
-//! [`MIN_ARC`] still undecided or a run end with an uncertain sign (a near-double root, e.g.
-//! two solutions merging at a workspace boundary, or roots clustered in θ1 near the wrist
-//! singularity), a root with `|C|` or `|Dt|` too small to recover from (the `τ = c5 c6 = 0`
-//! family at `C = 0`, where `k = A/C` is ∞), a degenerate `H` (`ŷ` vertical) — each makes
-//! [`roots`] give up with a reason, and the caller (the complete solver) runs the interval
-//! subdivision instead. So an answer from here is certified
-//! whenever it is given.
+//! by safeguarded Newton on `H` inside the bracket ([`refine_root`]).
+//!
+//! *Windows.* A piece narrower than [`MIN_ARC`] still undecided, or a run end with an
+//! uncertain sign (a near-double root, e.g. two solutions merging at a workspace boundary,
+//! or roots clustered in θ1), makes the isolation *stuck* at that point: the arc of
+//! half-width 1e-4 rad around it (merged with any window it touches) becomes a [`Window`],
+//! and the isolation restarts on the rest of that segment, whose pieces must then start and
+//! end at certain signs of `H`. At most [`MAX_WINDOWS`] windows; the caller (the complete
+//! solver) searches each in 2-D, where such roots are far apart in ψ. A root with `|C|` or
+//! `|Dt|` too small to recover from (the `τ = c5 c6 = 0` family at `C = 0`, where `k = A/C`
+//! is ∞), a degenerate `H` (`ŷ` vertical), more windows than allowed — each makes [`roots`]
+//! give up with a reason, and the caller runs the interval subdivision instead. So an answer
+//! from here is certified whenever it is given: every root of `H` outside the windows is
+//! listed, and the windows' roots are the caller's.
 
 use std::f64::consts::PI;
 
@@ -122,6 +133,11 @@ const ARC_GRID: usize = 8;
 /// Phase of the grid: generic, so that no root of a pose with "round" angles sits on a grid
 /// point by symmetry.
 const GRID_PHASE: f64 = 0.012_345_678_9;
+
+/// An arc narrower than this (radians) still undecided after [`sharpen`] gets the
+/// third-order local series ([`sharpen_deep`]); wider arcs are bisected first (the usual
+/// poses decide their arcs well above it, so they never pay for the deeper series).
+const DEEP_ARC: f64 = 1e-4;
 
 /// An arc narrower than this (radians) that is still undecided makes [`roots`] give up.
 pub const MIN_ARC: f64 = 1e-9;
@@ -329,6 +345,8 @@ struct Eval {
     e: [f64; 6],
     /// Whether `H` and `H'` come from the local evaluation ([`sharpen`]).
     sharp: bool,
+    /// Whether `H` to `H'''` come from the third-order local evaluation ([`sharpen_deep`]).
+    deep: bool,
     /// `sin θ`, `cos θ` (for [`sharpen`]).
     sc: (f64, f64),
 }
@@ -362,6 +380,7 @@ impl HPoly {
             d,
             e: self.e_coef,
             sharp: false,
+            deep: false,
             sc: (s1, c1),
         }
     }
@@ -384,76 +403,93 @@ impl HPoly {
 /// Unit roundoff of `f64` (round to nearest).
 const U: f64 = f64::EPSILON / 2.0;
 
-/// A first-order jet in θ1 (value and derivative) with absolute error bounds on each
-/// component, propagated by running error analysis in the standard model of floating-point
-/// arithmetic (`fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`), second-order terms included, so the
-/// bounds are rigorous for the computed inputs.
+/// A truncated Taylor series in θ1 (`v[k]` = k-th derivative / k!, `k < N`) with absolute
+/// error bounds on each component, propagated by running error analysis in the standard
+/// model of floating-point arithmetic (`fl(x ∘ y) = (x ∘ y)(1 + δ)`, `|δ| ≤ u`),
+/// second-order terms included, so the bounds are rigorous for the computed inputs.
+/// `N = 2` is the first-order jet of [`sharpen`], `N = 4` the third-order one of
+/// [`sharpen_deep`].
 #[derive(Clone, Copy, Debug)]
-struct J {
-    v: [f64; 2],
-    e: [f64; 2],
+struct J<const N: usize> {
+    v: [f64; N],
+    e: [f64; N],
 }
 
-impl J {
-    /// `c0 + cc cos θ + ss sin θ` from the jets of `cos θ` and `sin θ` (each component of
-    /// which `sin_cos` gives to within 2 units roundoff; the `θ` argument itself is exact).
-    fn lin(c0: f64, cc: f64, ss: f64, cj: &[f64; 2], sj: &[f64; 2]) -> J {
+impl<const N: usize> J<N> {
+    /// `c0 + cc cos θ + ss sin θ` from the Taylor series of `cos θ` and `sin θ` (each
+    /// component of which is within 3 units roundoff: `sin_cos` within 2, the division by
+    /// `k!` one more; the `θ` argument itself is exact).
+    fn lin(c0: f64, cc: f64, ss: f64, cj: &[f64; N], sj: &[f64; N]) -> J<N> {
         let mut j = J {
-            v: [0.0; 2],
-            e: [0.0; 2],
+            v: [0.0; N],
+            e: [0.0; N],
         };
-        for i in 0..2 {
+        for i in 0..N {
             j.v[i] = cc * cj[i] + ss * sj[i];
-            j.e[i] = 4.0 * U * ((cc * cj[i]).abs() + (ss * sj[i]).abs());
+            let w = if i < 2 { 4.0 } else { 5.0 };
+            j.e[i] = w * U * ((cc * cj[i]).abs() + (ss * sj[i]).abs());
         }
         j.v[0] += c0;
         j.e[0] += 2.0 * U * (c0.abs() + j.v[0].abs());
         j
     }
-    fn cst(x: f64) -> J {
-        J {
-            v: [x, 0.0],
-            e: [U * x.abs(), 0.0],
-        }
+    fn cst(x: f64) -> J<N> {
+        let mut j = J {
+            v: [0.0; N],
+            e: [0.0; N],
+        };
+        j.v[0] = x;
+        j.e[0] = U * x.abs();
+        j
     }
-    fn add(&self, o: &J) -> J {
+    fn add(&self, o: &J<N>) -> J<N> {
         let mut j = *self;
-        for i in 0..2 {
+        for i in 0..N {
             j.v[i] += o.v[i];
             j.e[i] += o.e[i] + U * j.v[i].abs();
         }
         j
     }
-    fn sub(&self, o: &J) -> J {
+    fn sub(&self, o: &J<N>) -> J<N> {
         let mut j = *self;
-        for i in 0..2 {
+        for i in 0..N {
             j.v[i] -= o.v[i];
             j.e[i] += o.e[i] + U * j.v[i].abs();
         }
         j
     }
-    fn scale(&self, x: f64) -> J {
+    fn scale(&self, x: f64) -> J<N> {
         let mut j = *self;
-        for i in 0..2 {
+        for i in 0..N {
             j.v[i] *= x;
             j.e[i] = j.e[i] * x.abs() + U * j.v[i].abs();
         }
         j
     }
-    fn mul(&self, o: &J) -> J {
+    fn mul(&self, o: &J<N>) -> J<N> {
         let (a, b) = (&self.v, &o.v);
         let (ea, eb) = (&self.e, &o.e);
         // Error of one product x·y with errors ex, ey.
         let pe = |x: f64, ex: f64, y: f64, ey: f64| x.abs() * ey + y.abs() * ex + ex * ey;
-        let v = [a[0] * b[0], a[1] * b[0] + a[0] * b[1]];
-        let t1 = (a[1] * b[0]).abs() + (a[0] * b[1]).abs();
-        J {
-            v,
-            e: [
-                pe(a[0], ea[0], b[0], eb[0]) + U * v[0].abs(),
-                pe(a[1], ea[1], b[0], eb[0]) + pe(a[0], ea[0], b[1], eb[1]) + 3.0 * U * t1,
-            ],
+        let mut j = J {
+            v: [0.0; N],
+            e: [0.0; N],
+        };
+        for k in 0..N {
+            // Σ_{i+l=k} a_i b_l: k + 1 rounded products and k additions, within (k + 2) u
+            // of the sum of the terms' sizes (one u for a single product).
+            let (mut v, mut size, mut err) = (0.0, 0.0, 0.0);
+            for i in 0..=k {
+                let t = a[k - i] * b[i];
+                v += t;
+                size += t.abs();
+                err += pe(a[k - i], ea[k - i], b[i], eb[i]);
+            }
+            j.v[k] = v;
+            let w = if k == 0 { 1.0 } else { (k + 2) as f64 };
+            j.e[k] = err + w * U * size;
         }
+        j
     }
 }
 
@@ -474,7 +510,7 @@ fn sharpen(e: &mut Eval, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) {
     }
     e.sharp = true;
     let (s, c) = e.sc;
-    if let Some((v, ev)) = value_slope(p, y, k, s, c) {
+    if let Some((v, ev)) = local_series::<2>(p, y, k, s, c) {
         for j in 0..2 {
             if ev[j] < e.e[j] {
                 e.d[j] = v[j];
@@ -484,17 +520,49 @@ fn sharpen(e: &mut Eval, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) {
     }
 }
 
-/// `H` and `H'` at the angle whose sine and cosine are `s`, `c`, from the scalar formulas on
-/// jets, with their error bounds; `None` where `C²` is not above its own error bound.
-fn value_slope(
+/// `e` with `H` to `H'''` from the scalar formulas on third-order series where that is
+/// tighter: near clustered roots `H''` and `H'''` from the coefficients carry errors of the
+/// coefficients' scale, which forces arcs far narrower than the roots' spacing.
+fn sharpen_deep(e: &mut Eval, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) {
+    if e.deep {
+        return;
+    }
+    e.deep = true;
+    e.sharp = true;
+    let (s, c) = e.sc;
+    if let Some((v, ev)) = local_series::<4>(p, y, k, s, c) {
+        for j in 0..4 {
+            if ev[j] < e.e[j] {
+                e.d[j] = v[j];
+                e.e[j] = ev[j];
+            }
+        }
+    }
+}
+
+/// `H` and its derivatives of orders `1..N` at the angle whose sine and cosine are `s`, `c`,
+/// from the scalar formulas on Taylor series of order `N − 1`, with their error bounds;
+/// `None` where `C²` is not above its own error bound.
+fn local_series<const N: usize>(
     p: &[f64; 3],
     y: &[f64; 3],
     k: &ArticulatedLengths,
     s: f64,
     c: f64,
-) -> Option<([f64; 2], [f64; 2])> {
-    let cj = [c, -s];
-    let sj = [s, c];
+) -> Option<([f64; N], [f64; N])> {
+    // Taylor coefficients of cos and sin at θ: the derivatives cycle (c, −s, −c, s) / k!.
+    let cycle_c = [c, -s, -c, s];
+    let cycle_s = [s, c, -s, -c];
+    let mut cj = [0.0; N];
+    let mut sj = [0.0; N];
+    let mut fact = 1.0;
+    for i in 0..N {
+        if i > 0 {
+            fact *= i as f64;
+        }
+        cj[i] = cycle_c[i % 4] / fact;
+        sj[i] = cycle_s[i % 4] / fact;
+    }
     let (l, l2, l3) = (k.l, k.l2, k.l3);
     let a_ = J::lin(0.0, p[1], -p[0], &cj, &sj);
     let b_ = J::lin(0.0, y[0], y[1], &cj, &sj);
@@ -519,14 +587,36 @@ fn value_slope(
     let f = xc.mul(&xc).add(&xs.mul(&xs)).sub(&dt.mul(&dt));
     let (ef, eg) = (f.e, cc.e);
     let (f, g) = (f.v, cc.v);
-    let h0 = f[0] / g[0];
-    let h1 = (f[1] - h0 * g[1]) / g[0];
-    // First order in the errors, with a factor 2 for the neglected second-order terms.
-    let e0 = 2.0 * (ef[0] + h0.abs() * eg[0]) / g[0] + 4.0 * U * h0.abs();
-    let e1 = 2.0 * (ef[1] + e0 * g[1].abs() + h0.abs() * eg[1] + h1.abs() * eg[0]) / g[0]
-        + 6.0 * U * h1.abs();
-    let (v, ev) = ([h0, h1], [e0, e1]);
-    (v.iter().chain(ev.iter()).all(|x| x.is_finite()) && g[0] > eg[0]).then_some((v, ev))
+    // Series division H = F/G: h_k = (f_k − Σ_{i<k} h_i g_{k−i}) / g_0. First order in the
+    // errors, with a factor 2 for the neglected second-order terms.
+    let mut h = [0.0; N];
+    let mut e = [0.0; N];
+    for kk in 0..N {
+        let (mut num, mut size, mut err) = (f[kk], f[kk].abs(), ef[kk]);
+        for i in 0..kk {
+            let t = h[i] * g[kk - i];
+            num -= t;
+            size += t.abs();
+            err += e[i] * g[kk - i].abs() + h[i].abs() * eg[kk - i];
+        }
+        h[kk] = num / g[0];
+        e[kk] = match kk {
+            0 => 2.0 * (ef[0] + h[0].abs() * eg[0]) / g[0] + 4.0 * U * h[0].abs(),
+            1 => 2.0 * (err + h[1].abs() * eg[0]) / g[0] + 6.0 * U * h[1].abs(),
+            _ => {
+                2.0 * (err + h[kk].abs() * eg[0] + (kk + 2) as f64 * U * size) / g[0]
+                    + 2.0 * U * h[kk].abs()
+            }
+        };
+    }
+    // Derivatives from the Taylor coefficients (×k!, one more rounding).
+    let mut fact = 1.0;
+    for kk in 2..N {
+        fact *= kk as f64;
+        h[kk] *= fact;
+        e[kk] = e[kk] * fact + U * h[kk].abs();
+    }
+    (h.iter().chain(e.iter()).all(|x| x.is_finite()) && g[0] > eg[0]).then_some((h, e))
 }
 
 /// The scalar quantities of the elimination at θ1 (see the module docs).
@@ -784,7 +874,10 @@ struct Arc {
     v_lo: (f64, f64),
 }
 
-/// Most classified arcs per pose before [`roots`] gives up.
+/// An arc still to classify: its ends and the evaluations there.
+type Piece = (f64, f64, Eval, Eval);
+
+/// Most classified arcs per segment before its isolation is stuck.
 const MAX_ARCS: usize = 512;
 
 /// Deepest bisection stack of [`roots`] before it gives up.
@@ -808,7 +901,7 @@ fn refine(
     }
     for _ in 0..60 {
         let (s, c) = x.sin_cos();
-        let Some(([v, slope], [ev, _])) = value_slope(p, y, k, s, c) else {
+        let Some(([v, slope], [ev, _])) = local_series::<2>(p, y, k, s, c) else {
             return x;
         };
         // Within its rounding bound the value says nothing more: the root is as good as H's
@@ -955,15 +1048,92 @@ fn recover(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, t1: f64) -> Optio
     })
 }
 
+/// Most θ1 windows per pose that [`roots`] leaves to a 2-D search.
+pub const MAX_WINDOWS: usize = 4;
+
+/// Half-width (radians) of the window put around a point where the 1-D isolation is stuck.
+/// Near-coincident θ1 roots come where the two linear equations (I), (II) in `(cψ, sψ)` are
+/// nearly dependent (`Xc ≈ Xs ≈ Dt ≈ 0`, e.g. two solutions about to merge): there `H` may
+/// have roots whose values between them are below its rounding level, while their ψ differ
+/// by tenths of a radian, so a 2-D search separates them easily.
+const WINDOW_HALF: f64 = 1e-4;
+
+/// Most stuck isolation passes per base segment (each adds or widens one window).
+const MAX_PASSES: usize = 2 * MAX_WINDOWS;
+
+/// A closed arc of θ1 (radians, `lo < hi`, not wrapped) where [`roots`] could not isolate the
+/// roots of `H`: the caller searches it in 2-D. `H` certainly has no root at either end
+/// (each end is a certain-sign end of an isolated neighbour, or an end of the arcs where
+/// solutions can lie), so the window's roots and the listed roots are disjoint.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Window {
+    /// Low end (radians).
+    pub lo: f64,
+    /// High end (radians).
+    pub hi: f64,
+    /// Which of the two arcs `|A| ≤ L` holds it: 0 around the azimuth of `P`, 1 opposite;
+    /// `None` when θ1 ranges over the whole circle.
+    pub shoulder: Option<usize>,
+}
+
+impl Window {
+    /// A placeholder for output arrays.
+    pub const EMPTY: Window = Window {
+        lo: 0.0,
+        hi: 0.0,
+        shoulder: None,
+    };
+}
+
+/// What [`roots`] isolated: how many roots it wrote and how many windows it left.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Isolation {
+    /// Roots written to the output array, each alone in its bracket.
+    pub roots: usize,
+    /// Windows written to the window array (no root of `H` in them is listed).
+    pub windows: usize,
+}
+
+/// One arc of θ1 isolated on its own (`lo < hi`, not wrapped): its grid and its arc.
+#[derive(Clone, Copy, Debug)]
+struct Segment {
+    lo: f64,
+    hi: f64,
+    grid: usize,
+    shoulder: Option<usize>,
+    /// The whole circle (its two ends are one point).
+    whole: bool,
+}
+
+/// Why a segment's isolation stopped, and at which θ1 if a window there could help.
+#[derive(Clone, Copy, Debug)]
+struct Stuck {
+    why: GiveUp,
+    at: Option<f64>,
+}
+
+impl From<GiveUp> for Stuck {
+    fn from(why: GiveUp) -> Stuck {
+        Stuck { why, at: None }
+    }
+}
+
 /// Every root of the reduced articulated system for `{H}` origin `p` and y axis `y` (frame
-/// 0, metres, `y` unit), written to `out`; returns how many. Certified when `Ok` (see the
-/// module docs); [`GiveUp`] says why not.
+/// 0, metres, `y` unit), written to `out`, except those in the windows written to
+/// `windows`; returns how many of each. Certified when `Ok` (see the module docs): every
+/// root of `H` outside the windows is listed, once; [`GiveUp`] says why not.
+///
+/// Where the 1-D isolation is stuck (a piece narrower than [`MIN_ARC`] still undecided, or a
+/// run end without a certain sign), the arc around that point (half-width 1e-4 rad, merged
+/// with a window it touches) becomes a window and the isolation restarts on the rest of that
+/// segment; at most [`MAX_WINDOWS`] windows and a few passes, then it gives up.
 pub fn roots(
     p: &[f64; 3],
     y: &[f64; 3],
     k: &ArticulatedLengths,
     out: &mut [ArmRoot; MAX_ROOTS],
-) -> Result<usize, GiveUp> {
+    windows: &mut [Window; MAX_WINDOWS],
+) -> Result<Isolation, GiveUp> {
     let h = build(p, y, k).ok_or(GiveUp::Degenerate)?;
     let scale = h.norms[0];
     if !(scale.is_finite()) || scale <= 1e3 * h.err.iter().sum::<f64>() {
@@ -974,129 +1144,54 @@ pub fn roots(
     // when P is within L of axis 1. Widened a little so that a root at |A| = L (u = ±e⊥) is
     // inside; the rest of the circle holds no solution.
     let rho = p[0].hypot(p[1]);
-    let mut segments = [(0.0, 0.0, 0usize); 2];
-    let n_segments = if rho > k.l * (1.0 + 1e-6) {
+    let mut base = [Segment {
+        lo: -PI + GRID_PHASE,
+        hi: PI + GRID_PHASE,
+        grid: GRID,
+        shoulder: None,
+        whole: true,
+    }; 2];
+    let n_base = if rho > k.l * (1.0 + 1e-6) {
         let alpha = p[1].atan2(p[0]);
         let beta = (k.l / rho).asin() * (1.0 + 1e-6) + 1e-9;
-        segments[0] = (alpha - beta, alpha + beta, ARC_GRID);
-        segments[1] = (alpha + PI - beta, alpha + PI + beta, ARC_GRID);
+        for (s, (b, centre)) in base.iter_mut().zip([alpha, alpha + PI]).enumerate() {
+            *b = Segment {
+                lo: centre - beta,
+                hi: centre + beta,
+                grid: ARC_GRID,
+                shoulder: Some(s),
+                whole: false,
+            };
+        }
         2
     } else {
-        segments[0] = (-PI + GRID_PHASE, PI + GRID_PHASE, GRID);
         1
     };
-    let certain = |v: (f64, f64)| v.0.abs() > v.1;
+    let mut n_windows = 0;
     let mut found = [[(0.0f64, 0.0f64); 2]; MAX_ROOTS];
-    let mut nroots = 0usize;
-    // Reused across the segments; `MAX_ARCS` and `STACK` bound their growth.
+    // Reused across the segments and passes; `MAX_ARCS` and `STACK` bound their growth.
     let mut arcs: Vec<Arc> = Vec::with_capacity(64);
-    let mut stack: Vec<(f64, f64, Eval, Eval)> = Vec::with_capacity(STACK);
-    for &(seg_lo, seg_hi, n_grid) in &segments[..n_segments] {
-        // 1. Classify: every grid arc, bisected until excluded or monotone; depth first,
-        // left half first, so `arcs` comes out in order.
-        arcs.clear();
-        let step = (seg_hi - seg_lo) / n_grid as f64;
-        let mut e_lo = coarse(&h, seg_lo);
-        let e_end = e_lo;
-        let mut carry: Option<(f64, Eval)> = None;
-        for j in 0..n_grid {
-            let lo = seg_lo + step * j as f64;
-            let hi = if j + 1 == n_grid { seg_hi } else { lo + step };
-            let e_hi = if j + 1 == n_grid && n_segments == 1 {
-                e_end
-            } else {
-                coarse(&h, hi)
+    let mut stack: Vec<Piece> = Vec::with_capacity(STACK);
+    let mut nroots = 0;
+    for b in &base[..n_base] {
+        // Passes over this base segment less its windows; a stuck pass adds (or widens) a
+        // window and drops the pass's roots.
+        let first_root = nroots;
+        let mut pass = 0;
+        while let Err(stuck) = isolate_less_windows(
+            &h,
+            (p, y, k),
+            b,
+            &windows[..n_windows],
+            (&mut found, &mut nroots),
+            (&mut arcs, &mut stack),
+        ) {
+            nroots = first_root;
+            pass += 1;
+            let Some(at) = stuck.at.filter(|_| pass <= MAX_PASSES) else {
+                return Err(stuck.why);
             };
-            stack.push((lo, hi, e_lo, e_hi));
-            while let Some((lo, hi, mut el, mut eh)) = stack.pop() {
-                // Depth first, left first: this arc starts where the last classified one
-                // ended, whose evaluation there may have been sharpened since it was pushed.
-                if let Some(c) = carry
-                    && c.0 == lo
-                {
-                    el = c.1;
-                }
-                // The coefficients' values first; the local ones only where those leave the
-                // arc undecided (both bounds are rigorous, the local ones tighter on the arcs).
-                let mut kind = classify(&h, &el, &eh, 0.5 * (hi - lo));
-                if kind.is_none() && !(el.sharp && eh.sharp) {
-                    sharpen(&mut el, p, y, k);
-                    sharpen(&mut eh, p, y, k);
-                    kind = classify(&h, &el, &eh, 0.5 * (hi - lo));
-                }
-                match kind {
-                    Some(kind) => {
-                        if arcs.len() == MAX_ARCS {
-                            return Err(GiveUp::NearDoubleRoot);
-                        }
-                        // A run of monotone arcs must start at a certain sign of H.
-                        if matches!(kind, Kind::Monotone(_)) && !certain((el.d[0], el.e[0])) {
-                            sharpen(&mut el, p, y, k);
-                        }
-                        arcs.push(Arc {
-                            lo,
-                            kind,
-                            v_lo: (el.d[0], el.e[0]),
-                        });
-                        carry = Some((hi, eh));
-                    }
-                    None => {
-                        if hi - lo < MIN_ARC || stack.len() + 2 > STACK {
-                            return Err(GiveUp::NearDoubleRoot);
-                        }
-                        let mid = 0.5 * (lo + hi);
-                        let em = coarse(&h, mid);
-                        stack.push((mid, hi, em, eh));
-                        stack.push((lo, mid, el, em));
-                    }
-                }
-            }
-            e_lo = carry.map_or(e_hi, |c| c.1);
-        }
-        // 2. Sweep: a maximal run of consecutive monotone arcs with one sign of H' holds at
-        // most one root, exactly one if the (certain) signs of H at its ends differ. A run
-        // ends at an excluded arc (whose end values are certain by the exclusion test), where
-        // H' changes sign, or at the segment's end; the sign of H must be certain at those
-        // points (else: a near-double root or a root at the segment's end, give up).
-        let mut run: Option<Run> = None;
-        let mut close = |run: Run, end: f64, v_end: f64, n: &mut usize| {
-            if run.positive != (v_end > 0.0) {
-                if *n >= MAX_ROOTS {
-                    return Err(GiveUp::TooManyRoots);
-                }
-                found[*n] = [run.lo, run.hi.unwrap_or((end, v_end))];
-                *n += 1;
-            }
-            Ok(())
-        };
-        for arc in &arcs {
-            match (arc.kind, run.as_mut()) {
-                (Kind::Excluded, Some(r)) => {
-                    close(*r, arc.lo, arc.v_lo.0, &mut nroots)?;
-                    run = None;
-                }
-                (Kind::Excluded, None) => {}
-                (Kind::Monotone(up), Some(r)) if r.up == up => r.narrow(arc.lo, arc.v_lo),
-                (Kind::Monotone(up), open) => {
-                    if !certain(arc.v_lo) {
-                        return Err(GiveUp::NearDoubleRoot);
-                    }
-                    if let Some(r) = open {
-                        close(*r, arc.lo, arc.v_lo.0, &mut nroots)?;
-                    }
-                    run = Some(Run::start(arc.lo, arc.v_lo.0, up));
-                }
-            }
-        }
-        if let Some(r) = run {
-            if !certain((e_lo.d[0], e_lo.e[0])) {
-                sharpen(&mut e_lo, p, y, k);
-            }
-            let v_end = (e_lo.d[0], e_lo.e[0]);
-            if !certain(v_end) {
-                return Err(GiveUp::NearDoubleRoot);
-            }
-            close(r, seg_hi, v_end.0, &mut nroots)?;
+            n_windows = add_window(windows, n_windows, b, at).ok_or(stuck.why)?;
         }
     }
     // Each root at its bracket's secant point, for the caller to polish; refined here on H
@@ -1120,12 +1215,285 @@ pub fn roots(
             )?,
         };
     }
-    Ok(nroots)
+    Ok(Isolation {
+        roots: nroots,
+        windows: n_windows,
+    })
+}
+
+/// The roots of `H` on the base segment `b` less the windows (sorted, disjoint; those of
+/// other segments are ignored), appended to `found`: each piece between windows on its own.
+fn isolate_less_windows(
+    h: &HPoly,
+    pose: (&[f64; 3], &[f64; 3], &ArticulatedLengths),
+    b: &Segment,
+    windows: &[Window],
+    (found, nroots): (&mut [[(f64, f64); 2]; MAX_ROOTS], &mut usize),
+    (arcs, stack): (&mut Vec<Arc>, &mut Vec<Piece>),
+) -> Result<(), Stuck> {
+    let (p, y, k) = pose;
+    let mut from = b.lo;
+    let mut pieces = [(0.0, 0.0); MAX_WINDOWS + 1];
+    let mut n_pieces = 0;
+    let mut split = false;
+    for w in windows.iter().filter(|w| w.shoulder == b.shoulder) {
+        split = true;
+        if w.lo > from {
+            pieces[n_pieces] = (from, w.lo);
+            n_pieces += 1;
+        }
+        from = w.hi;
+    }
+    if from < b.hi {
+        pieces[n_pieces] = (from, b.hi);
+        n_pieces += 1;
+    }
+    for &(lo, hi) in &pieces[..n_pieces] {
+        // A piece of the whole circle keeps the circle's density of grid arcs.
+        let grid = if b.whole && split {
+            ((GRID as f64 * (hi - lo) / (2.0 * PI)).ceil() as usize).max(ARC_GRID)
+        } else {
+            b.grid
+        };
+        let seg = Segment {
+            lo,
+            hi,
+            grid,
+            shoulder: b.shoulder,
+            whole: b.whole && !split,
+        };
+        isolate(h, p, y, k, &seg, found, nroots, arcs, stack)?;
+    }
+    Ok(())
+}
+
+/// `windows[..n]` with a window around `at` (half-width [`WINDOW_HALF`], inside the base
+/// segment `b`) merged with every window of `b` it overlaps or touches, kept sorted by
+/// segment and low end; the new count, or `None` if [`MAX_WINDOWS`] are already in use.
+fn add_window(
+    windows: &mut [Window; MAX_WINDOWS],
+    n: usize,
+    b: &Segment,
+    at: f64,
+) -> Option<usize> {
+    let mut w = Window {
+        lo: (at - WINDOW_HALF).max(b.lo),
+        hi: (at + WINDOW_HALF).min(b.hi),
+        shoulder: b.shoulder,
+    };
+    let mut kept = [Window::EMPTY; MAX_WINDOWS];
+    let mut n_kept = 0;
+    for o in &windows[..n] {
+        if o.shoulder == w.shoulder && o.lo <= w.hi && w.lo <= o.hi {
+            w.lo = w.lo.min(o.lo);
+            w.hi = w.hi.max(o.hi);
+        } else {
+            kept[n_kept] = *o;
+            n_kept += 1;
+        }
+    }
+    if n_kept == MAX_WINDOWS {
+        return None;
+    }
+    kept[n_kept] = w;
+    n_kept += 1;
+    kept[..n_kept].sort_by(|a, b| {
+        (a.shoulder, a.lo)
+            .partial_cmp(&(b.shoulder, b.lo))
+            .unwrap_or(std::cmp::Ordering::Equal)
+    });
+    windows[..n_kept].copy_from_slice(&kept[..n_kept]);
+    Some(n_kept)
+}
+
+/// The roots of `H` on one segment, appended to `found` (`nroots` of them so far): the grid
+/// arcs bisected until excluded or monotone, then the sweep over the classified arcs (see the
+/// module docs). `Err` says where it got stuck, if at a point.
+#[allow(clippy::too_many_arguments)]
+fn isolate(
+    h: &HPoly,
+    p: &[f64; 3],
+    y: &[f64; 3],
+    k: &ArticulatedLengths,
+    seg: &Segment,
+    found: &mut [[(f64, f64); 2]; MAX_ROOTS],
+    nroots: &mut usize,
+    arcs: &mut Vec<Arc>,
+    stack: &mut Vec<Piece>,
+) -> Result<(), Stuck> {
+    let certain = |v: (f64, f64)| v.0.abs() > v.1;
+    let stuck_at = |at: f64| Stuck {
+        why: GiveUp::NearDoubleRoot,
+        at: Some(at),
+    };
+    let (seg_lo, seg_hi, n_grid) = (seg.lo, seg.hi, seg.grid);
+    // 1. Classify: every grid arc, bisected until excluded or monotone; depth first, left
+    // half first, so `arcs` comes out in order.
+    arcs.clear();
+    stack.clear();
+    let step = (seg_hi - seg_lo) / n_grid as f64;
+    let mut e_lo = coarse(h, seg_lo);
+    let e_end = e_lo;
+    let mut carry: Option<(f64, Eval)> = None;
+    for j in 0..n_grid {
+        let lo = seg_lo + step * j as f64;
+        let hi = if j + 1 == n_grid { seg_hi } else { lo + step };
+        let e_hi = if j + 1 == n_grid && seg.whole {
+            e_end
+        } else {
+            coarse(h, hi)
+        };
+        stack.push((lo, hi, e_lo, e_hi));
+        while let Some((lo, hi, mut el, mut eh)) = stack.pop() {
+            // Depth first, left first: this arc starts where the last classified one ended,
+            // whose evaluation there may have been sharpened since it was pushed.
+            if let Some(c) = carry
+                && c.0 == lo
+            {
+                el = c.1;
+            }
+            // The coefficients' values first; the local ones only where those leave the arc
+            // undecided (both bounds are rigorous, the local ones tighter on the arcs).
+            let mut kind = classify(h, &el, &eh, 0.5 * (hi - lo));
+            if kind.is_none() && !(el.sharp && eh.sharp) {
+                sharpen(&mut el, p, y, k);
+                sharpen(&mut eh, p, y, k);
+                kind = classify(h, &el, &eh, 0.5 * (hi - lo));
+            }
+            // Narrow and still undecided: clustered roots; the third-order local series.
+            if kind.is_none() && hi - lo < DEEP_ARC && !(el.deep && eh.deep) {
+                sharpen_deep(&mut el, p, y, k);
+                sharpen_deep(&mut eh, p, y, k);
+                kind = classify(h, &el, &eh, 0.5 * (hi - lo));
+            }
+            match kind {
+                Some(kind) => {
+                    if arcs.len() == MAX_ARCS {
+                        return Err(stuck_at(lo));
+                    }
+                    // A run of monotone arcs must start at a certain sign of H.
+                    if matches!(kind, Kind::Monotone(_)) && !certain((el.d[0], el.e[0])) {
+                        sharpen(&mut el, p, y, k);
+                    }
+                    arcs.push(Arc {
+                        lo,
+                        kind,
+                        v_lo: (el.d[0], el.e[0]),
+                    });
+                    carry = Some((hi, eh));
+                }
+                None => {
+                    if hi - lo < MIN_ARC || stack.len() + 2 > STACK {
+                        return Err(stuck_at(0.5 * (lo + hi)));
+                    }
+                    let mid = 0.5 * (lo + hi);
+                    let em = coarse(h, mid);
+                    stack.push((mid, hi, em, eh));
+                    stack.push((lo, mid, el, em));
+                }
+            }
+        }
+        e_lo = carry.map_or(e_hi, |c| c.1);
+    }
+    // 2. Sweep: a maximal run of consecutive monotone arcs with one sign of H' holds at most
+    // one root, exactly one if the (certain) signs of H at its ends differ. A run ends at an
+    // excluded arc (whose end values are certain by the exclusion test), where H' changes
+    // sign, or at the segment's end; the sign of H must be certain at those points (else: a
+    // near-double root or a root at the segment's end: stuck there).
+    let mut run: Option<Run> = None;
+    let mut close = |run: Run, end: f64, v_end: f64, n: &mut usize| {
+        if run.positive != (v_end > 0.0) {
+            if *n >= MAX_ROOTS {
+                return Err(Stuck::from(GiveUp::TooManyRoots));
+            }
+            found[*n] = [run.lo, run.hi.unwrap_or((end, v_end))];
+            *n += 1;
+        }
+        Ok(())
+    };
+    for arc in arcs.iter() {
+        match (arc.kind, run.as_mut()) {
+            (Kind::Excluded, Some(r)) => {
+                close(*r, arc.lo, arc.v_lo.0, nroots)?;
+                run = None;
+            }
+            (Kind::Excluded, None) => {}
+            (Kind::Monotone(up), Some(r)) if r.up == up => r.narrow(arc.lo, arc.v_lo),
+            (Kind::Monotone(up), open) => {
+                if !certain(arc.v_lo) {
+                    return Err(stuck_at(arc.lo));
+                }
+                if let Some(r) = open {
+                    close(*r, arc.lo, arc.v_lo.0, nroots)?;
+                }
+                run = Some(Run::start(arc.lo, arc.v_lo.0, up));
+            }
+        }
+    }
+    if let Some(r) = run {
+        if !certain((e_lo.d[0], e_lo.e[0])) {
+            sharpen(&mut e_lo, p, y, k);
+        }
+        let v_end = (e_lo.d[0], e_lo.e[0]);
+        if !certain(v_end) {
+            return Err(stuck_at(seg_hi));
+        }
+        close(r, seg_hi, v_end.0, nroots)?;
+    }
+    Ok(())
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Windows stay inside their base segment, sorted and disjoint: a new one merges with
+    /// every window of its segment it overlaps or touches, windows of the other segment are
+    /// kept apart, and a fifth distinct window is refused.
+    #[test]
+    fn windows_merge_clip_and_are_bounded() {
+        let seg = |lo: f64, hi: f64, s: usize| Segment {
+            lo,
+            hi,
+            grid: ARC_GRID,
+            shoulder: Some(s),
+            whole: false,
+        };
+        let (a, b) = (seg(0.0, 0.01, 0), seg(3.0, 3.01, 1));
+        let h = WINDOW_HALF;
+        let mut w = [Window::EMPTY; MAX_WINDOWS];
+        let at = 0.01 - 3.0 * h;
+        let mut n = add_window(&mut w, 0, &a, at).unwrap();
+        assert_eq!(n, 1);
+        assert_eq!((w[0].lo, w[0].hi), (at - h, at + h));
+        // Clipped to the segment's end.
+        n = add_window(&mut w, n, &a, 0.01).unwrap();
+        assert_eq!(n, 2);
+        assert_eq!((w[1].lo, w[1].hi), (0.01 - h, 0.01));
+        // The other segment's window stays apart.
+        n = add_window(&mut w, n, &b, 3.005).unwrap();
+        assert_eq!(n, 3);
+        assert_eq!(w[2].shoulder, Some(1));
+        // Overlapping both windows of segment 0 merges the three into one.
+        n = add_window(&mut w, n, &a, 0.01 - 1.5 * h).unwrap();
+        assert_eq!(n, 2);
+        assert_eq!((w[0].lo, w[0].hi, w[0].shoulder), (at - h, 0.01, Some(0)));
+        for at in [0.001, 0.003] {
+            n = add_window(&mut w, n, &a, at).unwrap();
+        }
+        assert_eq!(n, MAX_WINDOWS);
+        assert!(
+            w[..n]
+                .windows(2)
+                .all(|p| (p[0].shoulder, p[0].hi) < (p[1].shoulder, p[1].lo))
+        );
+        assert!(
+            w[..n]
+                .iter()
+                .all(|w| w.lo >= 0.0 && w.hi <= 3.01 && w.lo < w.hi)
+        );
+        assert_eq!(add_window(&mut w, n, &b, 3.002), None);
+    }
 
     /// The sharpest evaluation at `θ`: coefficients, then the local jets.
     fn local(h: &HPoly, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta: f64) -> Eval {
@@ -1222,7 +1590,10 @@ mod tests {
     fn roots_solve_the_reduced_system() {
         let (p, y, k) = setup();
         let mut out = [ArmRoot::EMPTY; MAX_ROOTS];
-        let n = roots(&p, &y, &k, &mut out).unwrap();
+        let mut windows = [Window::EMPTY; MAX_WINDOWS];
+        let found = roots(&p, &y, &k, &mut out, &mut windows).unwrap();
+        assert_eq!(found.windows, 0);
+        let n = found.roots;
         assert!(n >= 2, "{n} roots");
         for r in &out[..n] {
             // The secant point lies in its bracket; refined, it stays there.

@@ -89,10 +89,17 @@
 //! *Articulated, first*: [`CompleteSolver::solve`] eliminates `ψ` and `σ` exactly and
 //! isolates every real root of one trigonometric polynomial of degree 6 in θ1 with a
 //! certificate ([`crate::ik::articulated_poly`]; [`Reduction::ThetaPolynomial`]); each root is
-//! polished on chart 1 below and finished as the subdivision's roots are. Where that path
-//! gives up (two roots it cannot separate, a root at the wrist singularity `c5 c6 ≈ 0`, a
-//! root giving no FK-verified solution; the reason is in
-//! [`CompleteSolve::polynomial_gave_up`]) the subdivision below runs instead;
+//! polished on chart 1 below and finished as the subdivision's roots are. Arcs of θ1 where
+//! the 1-D isolation cannot separate the roots of the polynomial (a window of about 2e-4 rad,
+//! [`crate::ik::articulated_poly::Window`]; counted in [`CompleteSolve::polynomial_windows`])
+//! are searched by the subdivision below restricted to the window: chart 1 only (regular
+//! there, as `N = |ẑ_F + ŷ| ≥ |C| > 0` once `C = e⊥·ŷ` is proven nonzero on the window), the
+//! offset class fixed by the sign of `A/C` where `A` keeps its sign, and ψ restricted to the
+//! two intervals where equation (I) can hold (`cos(ψ − φ) = R`, enclosed in interval
+//! arithmetic); the window search must be a proof within 400 boxes. Where that path gives up
+//! (a window not resolved, a root at the wrist singularity `c5 c6 ≈ 0`, a root giving no
+//! FK-verified solution; the reason is in [`CompleteSolve::polynomial_gave_up`]) the
+//! subdivision below runs instead;
 //! [`CompleteSolver::solve_subdivision`] runs only the subdivision (the tests' oracle).
 //!
 //! *Articulated, subdivision*: for each chart and label the domain is covered by boxes — chart 1 only on
@@ -274,6 +281,10 @@ pub struct CompleteSolve {
     /// Articulated: why the θ1 polynomial ([`crate::ik::articulated_poly`]) was not used and
     /// the interval subdivision ran instead (`None` when it was used, or not tried).
     pub polynomial_gave_up: Option<String>,
+    /// Articulated, θ1 polynomial used: arcs of θ1 it could not resolve (near-coincident
+    /// roots of `H`) that were searched by the 2-D subdivision instead
+    /// ([`crate::ik::articulated_poly::Window`]; their boxes are in [`CompleteSolve::boxes`]).
+    pub polynomial_windows: usize,
 }
 
 impl CompleteSolve {
@@ -292,6 +303,7 @@ impl CompleteSolve {
             capped: false,
             excluded_by_n: 0,
             polynomial_gave_up: None,
+            polynomial_windows: 0,
         }
     }
 
@@ -1683,6 +1695,7 @@ fn subdivide<C: Chart>(
     chart: &C,
     boxes: Vec<Box2>,
     budget: &mut usize,
+    region_tries: usize,
     stats: &mut CompleteSolve,
 ) -> (Vec<Vector2<f64>>, bool) {
     let mut stack = boxes;
@@ -1750,7 +1763,7 @@ fn subdivide<C: Chart>(
                 let (w0, w1) = (x[0].width(), x[1].width());
                 // Try to isolate a root early: Newton from the centre, then Krawczyk on
                 // small boxes around the limit (ε-inflation).
-                if w0.max(w1) <= REGION_TRY_WIDTH && newton_tries < MAX_REGION_TRIES {
+                if w0.max(w1) <= REGION_TRY_WIDTH && newton_tries < region_tries {
                     newton_tries += 1;
                     let centre = Vector2::new(x[0].mid(), x[1].mid());
                     if let Some(root) = chart.newton(centre) {
@@ -1821,6 +1834,172 @@ const MAX_REGION_TRIES: usize = 64;
 
 /// Boxes left on the stack when [`MAX_BOXES`] is hit that still get a Newton run.
 const MAX_LEFTOVER_NEWTON: usize = 256;
+
+/// A generic window of the torus `(θ1, ψ)`, so no root sits on the cut at ±π by symmetry.
+const SHIFT: [f64; 2] = [0.123_456_789, -0.234_567_891];
+
+/// Chart 1's initial θ1 intervals when θ1 ranges over the whole circle.
+const THETA_GRID: usize = 8;
+
+/// Chart 1's initial ψ intervals.
+const PSI_GRID: usize = 16;
+
+/// Chart 1's initial ψ intervals (the whole circle, shifted by [`SHIFT`]).
+fn psi_grid() -> Vec<Iv> {
+    use std::f64::consts::PI;
+    split_range(-PI + SHIFT[1], PI + SHIFT[1], PSI_GRID)
+}
+
+/// The boxes `θ1 × b` for the intervals `b` of `psi_ranges` that meet `domain` (all of them
+/// for `None`). Whole boxes of the full-domain grid, so that every kept box is subdivided
+/// exactly as in the full-domain search (no new box boundary near a root).
+fn psi_boxes<'a>(
+    theta1: Iv,
+    psi_ranges: &'a [Iv],
+    domain: Option<&'a [Iv]>,
+) -> impl Iterator<Item = Box2> + 'a {
+    use std::f64::consts::TAU;
+    let overlaps = move |b: &Iv| {
+        domain.is_none_or(|intervals| {
+            intervals.iter().any(|iv| {
+                [-TAU, 0.0, TAU]
+                    .iter()
+                    .any(|&k| b.lo <= iv.hi + k && iv.lo + k <= b.hi)
+            })
+        })
+    };
+    psi_ranges
+        .iter()
+        .filter(move |b| overlaps(b))
+        .map(move |&b| [theta1, b])
+}
+
+/// Newton runs with ε-inflation per offset class in the 2-D search of a θ1 window.
+const WINDOW_REGION_TRIES: usize = 0;
+
+/// Boxes the 2-D search of one θ1 window may spend (both offset classes together).
+const WINDOW_BOXES: usize = 400;
+
+/// The roots `(θ1, ψ, σ)` of the reduced system (chart 1, both offset classes `σ`) with θ1
+/// in `w`, a window the θ1 polynomial could not resolve: the interval subdivision restricted
+/// to `w` × the ψ domain of its shoulder ([`psi_domain`]). Chart 1 is regular on the whole
+/// window when `C = e⊥·ŷ` has no zero there (`N = |ẑ_F + ŷ| ≥ |e⊥·(ẑ_F + ŷ)| = |C|`, as
+/// `e⊥·ẑ_F = 0`), so no root is left to chart 2. `None` when `C` may vanish on `w` or the
+/// search is not a proof.
+fn window_roots(
+    setup: &Setup<'_>,
+    [l1, l2, l3]: [f64; 3],
+    w: &articulated_poly::Window,
+    stats: &mut CompleteSolve,
+) -> Option<Vec<(f64, f64, f64)>> {
+    let t = Iv::new(w.lo, w.hi);
+    let c = t.cos().scale(setup.y.y).sub(t.sin().scale(setup.y.x));
+    if c.contains_zero() {
+        return None;
+    }
+    let (c1, s1) = (t.cos(), t.sin());
+    let a_ = c1.scale(setup.p.y).sub(s1.scale(setup.p.x));
+    // σ = sign(k) = sign(A/C) wherever A keeps its sign on the window.
+    let sigmas: &[f64] = if a_.contains_zero() {
+        &[1.0, -1.0]
+    } else if (a_.lo > 0.0) == (c.lo > 0.0) {
+        &[1.0]
+    } else {
+        &[-1.0]
+    };
+    let boxes: Vec<Box2> = match psi_from_equation_one(setup, t, a_, c) {
+        Some(intervals) => intervals.into_iter().map(|b| [t, b]).collect(),
+        None => {
+            let rho = setup.p.x.hypot(setup.p.y);
+            let domain = w
+                .shoulder
+                .and_then(|s| psi_domain(&setup.p, rho, setup.l, [l1, l2, l3], s, 0));
+            psi_boxes(t, &psi_grid(), domain.as_deref()).collect()
+        }
+    };
+    let mut budget = WINDOW_BOXES;
+    let mut out = Vec::new();
+    for &sigma in sigmas {
+        let art = Art {
+            p: [setup.p.x, setup.p.y, setup.p.z],
+            y: [setup.y.x, setup.y.y, setup.y.z],
+            sl: sigma * setup.l,
+            l1,
+            l2,
+            l3,
+            n_min: 0.0,
+            skip: 0,
+        };
+        let (roots, ok) = subdivide(&art, boxes.clone(), &mut budget, WINDOW_REGION_TRIES, stats);
+        if !ok {
+            return None;
+        }
+        // The ε-inflation of the search may certify roots outside the window (Newton from
+        // a box centre converges anywhere): those are the polynomial's, not the window's.
+        let inside = |t1: f64| (t1 - w.lo).rem_euclid(std::f64::consts::TAU) <= w.hi - w.lo;
+        for r in roots.into_iter().filter(|r| inside(r.x)) {
+            let same = |d: &(f64, f64, f64)| {
+                d.2 == sigma
+                    && crate::ik::types::wrap_angle(d.0 - r.x).abs() < 1e-9
+                    && crate::ik::types::wrap_angle(d.1 - r.y).abs() < 1e-9
+            };
+            if !out.iter().any(same) {
+                out.push((r.x, r.y, sigma));
+            }
+        }
+    }
+    Some(out)
+}
+
+/// The ψ intervals (unwrapped, at most two) where equation (I) of
+/// [`crate::ik::articulated_poly`] can hold for some θ1 in `t`: `2A²(B cψ + y_z sψ) =
+/// L²C² − 2A²`, i.e. `cos(ψ − φ) = R = (L²C² − 2A²)/(2A² |(B, y_z)|)` with `φ = atan2(y_z, B)`
+/// (every root of the reduced system with `C ≠ 0` satisfies it, both offset classes).
+/// `a_`, `c`: enclosures of `A = e⊥·P` and `C = e⊥·ŷ` on `t`. Empty when `R` misses
+/// `[−1, 1]`; `None` (no restriction) where `A` or `|(B, y_z)|` may vanish.
+fn psi_from_equation_one(setup: &Setup<'_>, t: Iv, a_: Iv, c: Iv) -> Option<Vec<Iv>> {
+    use std::f64::consts::PI;
+    let (yx, yy, yz) = (setup.y.x, setup.y.y, setup.y.z);
+    let b_ = t.cos().scale(yx).add(t.sin().scale(yy));
+    let aa = a_.sqr();
+    let rb = b_.sqr().add_c(yz * yz).sqrt();
+    if aa.lo <= 0.0 || rb.lo <= 0.0 {
+        return None;
+    }
+    let l2 = setup.l * setup.l;
+    let r = c
+        .sqr()
+        .scale(l2)
+        .sub(aa.scale(2.0))
+        .div(aa.scale(2.0).mul(rb));
+    if !r.is_finite() {
+        return None;
+    }
+    if r.lo > 1.0 || r.hi < -1.0 {
+        return Some(Vec::new());
+    }
+    // acos is decreasing; libm's acos is within an ulp, and the margin covers it.
+    const MARGIN: f64 = 1e-10;
+    let alpha = (
+        r.hi.min(1.0).acos() - MARGIN,
+        r.lo.max(-1.0).acos() + MARGIN,
+    );
+    // φ = atan2(y_z, B) is monotone in B for fixed y_z: its range is between the ends'
+    // values (measured from the midpoint's, so that the cut at ±π does not matter).
+    let phi = yz.atan2(b_.mid());
+    let dev = |b: f64| crate::ik::types::wrap_angle(yz.atan2(b) - phi).abs();
+    let d = dev(b_.lo).max(dev(b_.hi)) + MARGIN;
+    if d + alpha.1 >= PI {
+        return None;
+    }
+    if alpha.0 - d <= 0.0 {
+        return Some(vec![Iv::new(phi - d - alpha.1, phi + d + alpha.1)]);
+    }
+    Some(vec![
+        Iv::new(phi - d - alpha.1, phi + d - alpha.0),
+        Iv::new(phi - d + alpha.0, phi + d + alpha.1),
+    ])
+}
 
 /// `[lo, hi)` split into `n` equal boxes' intervals.
 fn split_range(lo: f64, hi: f64, n: usize) -> Vec<Iv> {
@@ -1919,10 +2098,6 @@ fn articulated(
         ));
     };
     use std::f64::consts::PI;
-    // A generic window of the torus, so no root sits on the cut at ±π by symmetry.
-    const SHIFT: [f64; 2] = [0.123_456_789, -0.234_567_891];
-    const GRID: usize = 8;
-    const PSI_GRID: usize = 16;
     let mut out = Vec::new();
     let mut certified = true;
     let mut budget = MAX_BOXES;
@@ -1962,9 +2137,9 @@ fn articulated(
         theta_ranges.push(Iv::new(alpha - lo, alpha + hi));
         theta_ranges.push(Iv::new(alpha + PI - lo, alpha + PI + hi));
     } else {
-        theta_ranges = split_range(-PI + SHIFT[0], PI + SHIFT[0], GRID);
+        theta_ranges = split_range(-PI + SHIFT[0], PI + SHIFT[0], THETA_GRID);
     }
-    let psi_ranges = split_range(-PI + SHIFT[1], PI + SHIFT[1], PSI_GRID);
+    let psi_ranges = psi_grid();
     // Chart 1's initial boxes: each θ1 arc (shoulder 0 around the azimuth of P, shoulder 1
     // opposite) with only the ψ intervals its reachable, not-skipped elbows can take
     // ([`psi_domain`]), or the whole ψ circle.
@@ -1975,24 +2150,7 @@ fn articulated(
         } else {
             None
         };
-        // Whole boxes of the full-domain grid, so that every kept box is subdivided exactly
-        // as in the full-domain search (no new box boundary near a root).
-        let overlaps = |b: &Iv, intervals: &[Iv]| {
-            intervals.iter().any(|iv| {
-                [-std::f64::consts::TAU, 0.0, std::f64::consts::TAU]
-                    .iter()
-                    .any(|&k| b.lo <= iv.hi + k && iv.lo + k <= b.hi)
-            })
-        };
-        match domain {
-            Some(intervals) => boxes1.extend(
-                psi_ranges
-                    .iter()
-                    .filter(|b| overlaps(b, &intervals))
-                    .map(|&b| [a, b]),
-            ),
-            None => boxes1.extend(psi_ranges.iter().map(|&b| [a, b])),
-        }
+        boxes1.extend(psi_boxes(a, &psi_ranges, domain.as_deref()));
     }
     // If N = |ẑ_F + ŷ| exceeds chart 1's threshold on every initial box, no solution lies
     // near the wrist singularity: chart 1 hands nothing over and chart 2 is not needed.
@@ -2023,7 +2181,7 @@ fn articulated(
         };
         let boxes = boxes1.clone();
         let excluded_before = stats.excluded_by_n;
-        let (roots, ok) = subdivide(&art, boxes, &mut budget, stats);
+        let (roots, ok) = subdivide(&art, boxes, &mut budget, MAX_REGION_TRIES, stats);
         if !use_chart2 && stats.excluded_by_n > excluded_before {
             certified = false;
         }
@@ -2089,7 +2247,7 @@ fn articulated(
                 .iter()
                 .flat_map(|&a| phi_ranges.iter().map(move |&b| [a, b]))
                 .collect();
-            let (roots, ok) = subdivide(&near, boxes, &mut budget, stats);
+            let (roots, ok) = subdivide(&near, boxes, &mut budget, MAX_REGION_TRIES, stats);
             certified &= ok;
             let mut distinct: Vec<Vector2<f64>> = Vec::new();
             for r in roots {
@@ -2138,15 +2296,18 @@ fn articulated_polynomial(
     let p = [setup.p.x, setup.p.y, setup.p.z];
     let y = [setup.y.x, setup.y.y, setup.y.z];
     let mut roots = [articulated_poly::ArmRoot::EMPTY; articulated_poly::MAX_ROOTS];
-    let n = match articulated_poly::roots(&p, &y, &lengths, &mut roots) {
-        Ok(n) => n,
+    let mut windows = [articulated_poly::Window::EMPTY; articulated_poly::MAX_WINDOWS];
+    let isolation = match articulated_poly::roots(&p, &y, &lengths, &mut roots, &mut windows) {
+        Ok(i) => i,
         Err(why) => return Ok(Err(why.to_string())),
     };
+    let n = isolation.roots;
     stats.reduction = Reduction::ThetaPolynomial {
         degree: articulated_poly::H_DEGREE,
     };
     stats.reduced_roots = n;
     stats.certified_roots = n;
+    stats.polynomial_windows = isolation.windows;
     let closed_form = |t1: f64, psi: f64, sigma: f64| {
         let (s1, c1) = t1.sin_cos();
         let (sp, cp) = psi.sin_cos();
@@ -2204,6 +2365,31 @@ fn articulated_polynomial(
                 "the certified root θ1 = {:.12} of the θ1 polynomial gave no new FK-verified solution",
                 r.x[0]
             )));
+        }
+    }
+    // The windows: every root of the reduced system there by the 2-D search (counted in
+    // `certified_roots` by it), each finished like the polynomial's.
+    for w in &windows[..isolation.windows] {
+        let Some(found) = window_roots(setup, [l1, l2, l3], w, stats) else {
+            return Ok(Err(format!(
+                "the θ1 window [{:.9}, {:.9}] the θ1 polynomial left was not resolved in 2-D",
+                w.lo, w.hi
+            )));
+        };
+        for (t1, psi, sigma) in found {
+            stats.reduced_roots += 1;
+            let Some(x) = closed_form(t1, psi, sigma) else {
+                return Ok(Err(format!(
+                    "the root θ1 = {t1:.12} of the θ1 window has no arm in closed form"
+                )));
+            };
+            let before = stats.solutions.len() + stats.singular_continua.len();
+            finish(setup, &[Candidate::isolated(x)], stats)?;
+            if stats.solutions.len() + stats.singular_continua.len() == before {
+                return Ok(Err(format!(
+                    "the certified root θ1 = {t1:.12} of the θ1 window gave no new FK-verified solution"
+                )));
+            }
         }
     }
     // Near the wrist singularity τ = c5 c6 = 0 (θ6 = ±90° is a continuum in θ5) the
@@ -2723,6 +2909,123 @@ mod tests {
         assert_eq!(Iv::new(1.0, 2.0).sin().hi, 1.0);
         assert_eq!(Iv::new(3.0, 3.3).cos().lo, -1.0);
         assert_eq!(Iv::new(-0.1, 0.1).cos().hi, 1.0);
+    }
+
+    /// The 2-D search of a θ1 window ([`window_roots`]) against the 1-D isolation of the θ1
+    /// polynomial (an independent method): on windows around each of its roots (uneven, so
+    /// that no root is centred) and between them, the window search returns exactly the
+    /// polynomial's roots inside, with the same ψ and offset class; and the ψ intervals of
+    /// equation (I) hold the ψ of every root.
+    #[test]
+    fn window_search_finds_exactly_the_polynomials_roots_in_the_window() {
+        use crate::ik::types::wrap_angle;
+        use std::f64::consts::{PI, TAU};
+        let path = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../robots/toml/articulated-duj.toml"
+        );
+        let robot = crate::interpreter::DhRobot::from_path(std::path::Path::new(path)).unwrap();
+        let solver = CompleteSolver::new(&robot).unwrap();
+        let ArmLengths::Articulated { l1, l2, l3 } = solver.structure.arm.lengths else {
+            panic!("articulated lengths");
+        };
+        let mut seed = 11u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut windows_tried, mut roots_seen) = (0, 0);
+        for _ in 0..30 {
+            let q: Vec<f64> = (0..6).map(|_| (2.0 * next() - 1.0) * PI).collect();
+            let target = robot.fk(&q).unwrap();
+            let setup = solver.setup(&target);
+            let p = [setup.p.x, setup.p.y, setup.p.z];
+            let y = [setup.y.x, setup.y.y, setup.y.z];
+            let lengths = articulated_poly::ArticulatedLengths {
+                l1,
+                l2,
+                l3,
+                l: setup.l,
+            };
+            let mut found = [articulated_poly::ArmRoot::EMPTY; articulated_poly::MAX_ROOTS];
+            let mut none = [articulated_poly::Window::EMPTY; articulated_poly::MAX_WINDOWS];
+            let Ok(iso) = articulated_poly::roots(&p, &y, &lengths, &mut found, &mut none) else {
+                continue;
+            };
+            if iso.windows > 0 {
+                continue;
+            }
+            let roots: Vec<articulated_poly::ArmRoot> = found[..iso.roots]
+                .iter()
+                .map(|r| articulated_poly::refine_root(&p, &y, &lengths, r).unwrap())
+                .collect();
+            let rho = p[0].hypot(p[1]);
+            let alpha = p[1].atan2(p[0]);
+            let shoulder = |t1: f64| {
+                (rho > setup.l * (1.0 + 1e-6))
+                    .then(|| usize::from(wrap_angle(t1 - alpha).abs() > 0.5 * PI))
+            };
+            // Around every root, and halfway between neighbours.
+            let mut centres: Vec<f64> = roots.iter().map(|r| r.x[0]).collect();
+            let mut sorted = centres.clone();
+            sorted.sort_by(f64::total_cmp);
+            centres.extend(sorted.windows(2).map(|w| 0.5 * (w[0] + w[1])));
+            for centre in centres {
+                let (below, above) = (1e-4 * (0.2 + next()), 1e-4 * (0.2 + next()));
+                let w = articulated_poly::Window {
+                    lo: centre - below,
+                    hi: centre + above,
+                    shoulder: shoulder(centre),
+                };
+                let inside = |t1: f64| (t1 - w.lo).rem_euclid(TAU) <= w.hi - w.lo;
+                let mut stats = CompleteSolve::empty(Reduction::Subdivision);
+                let Some(got) = window_roots(&setup, [l1, l2, l3], &w, &mut stats) else {
+                    // Only where C may vanish on the window (the c5 c6 = 0 family).
+                    let t = Iv::new(w.lo, w.hi);
+                    let c = t.cos().scale(y[1]).sub(t.sin().scale(y[0]));
+                    assert!(c.contains_zero(), "window {w:?} not resolved, C = {c:?}");
+                    continue;
+                };
+                windows_tried += 1;
+                let expected: Vec<&articulated_poly::ArmRoot> =
+                    roots.iter().filter(|r| inside(r.x[0])).collect();
+                assert_eq!(
+                    got.len(),
+                    expected.len(),
+                    "window {w:?}: {got:?} vs {expected:?}"
+                );
+                for r in expected {
+                    roots_seen += 1;
+                    let psi = r.x[1] + r.x[2];
+                    assert!(
+                        got.iter().any(|&(t1, g_psi, sigma)| {
+                            wrap_angle(t1 - r.x[0]).abs() < 1e-8
+                                && wrap_angle(g_psi - psi).abs() < 1e-8
+                                && sigma == r.sigma
+                        }),
+                        "window {w:?}: root {r:?} not among {got:?}"
+                    );
+                    let t = Iv::new(w.lo, w.hi);
+                    let a_ = t.cos().scale(p[1]).sub(t.sin().scale(p[0]));
+                    let c = t.cos().scale(y[1]).sub(t.sin().scale(y[0]));
+                    if let Some(intervals) = psi_from_equation_one(&setup, t, a_, c) {
+                        assert!(
+                            intervals.iter().any(|iv| {
+                                let k = ((psi - iv.mid()) / TAU).round();
+                                iv.lo <= psi - k * TAU && psi - k * TAU <= iv.hi
+                            }),
+                            "ψ = {psi} outside {intervals:?}"
+                        );
+                    }
+                }
+            }
+        }
+        assert!(
+            windows_tried >= 200 && roots_seen >= 150,
+            "{windows_tried} {roots_seen}"
+        );
     }
 
     #[test]

@@ -1305,7 +1305,10 @@ impl<'a> PreparedSolver<'a> {
             } else {
                 b
             };
-            if let Some(s) = self.accepted(pose, nearer, states[i].run.iterations)
+            // The distance first: an FK check only for a twin that can answer (`verify` wraps
+            // the joints, which leaves the distance as it is without wide limits).
+            if solutions::distance(robot, nearer, seed) <= d
+                && let Some(s) = self.accepted(pose, nearer, states[i].run.iterations)
                 && solutions::distance(robot, &s.joints, seed) <= d
             {
                 return Some(Some(s));

@@ -349,6 +349,8 @@ struct Eval {
     deep: bool,
     /// `sin θ`, `cos θ` (for [`sharpen`]).
     sc: (f64, f64),
+    /// `θ` (radians, as given to [`coarse`]).
+    theta: f64,
 }
 
 impl HPoly {
@@ -382,6 +384,7 @@ impl HPoly {
             sharp: false,
             deep: false,
             sc: (s1, c1),
+            theta: f64::NAN,
         }
     }
 }
@@ -497,59 +500,197 @@ impl<const N: usize> J<N> {
 /// ([`HPoly::eval_coefficients`]).
 fn coarse(h: &HPoly, theta: f64) -> Eval {
     let (s, c) = theta.sin_cos();
-    h.eval_coefficients(s, c)
+    Eval {
+        theta,
+        ..h.eval_coefficients(s, c)
+    }
+}
+
+/// One pose's data for the local evaluations: the `{H}` origin `p` and y axis `y` (frame 0),
+/// the lengths, `H`'s coefficients, and the expansions of `H` at the two zeros of `C`
+/// (computed on first use: most poses never evaluate near them).
+struct Local<'a> {
+    p: &'a [f64; 3],
+    y: &'a [f64; 3],
+    k: &'a ArticulatedLengths,
+    h: &'a HPoly,
+    /// The two zeros of `C(θ) = e⊥·ŷ`: `atan2(y_y, y_x)` and that plus π.
+    zeros: [f64; 2],
+    expansions: [std::cell::OnceCell<Option<Expansion>>; 2],
+}
+
+impl<'a> Local<'a> {
+    fn new(p: &'a [f64; 3], y: &'a [f64; 3], k: &'a ArticulatedLengths, h: &'a HPoly) -> Self {
+        let z = y[1].atan2(y[0]);
+        Local {
+            p,
+            y,
+            k,
+            h,
+            zeros: [z, z + PI],
+            expansions: Default::default(),
+        }
+    }
+
+    /// `H` and its derivatives of orders 1..=3 at `θ` from the expansion at the zero of `C`
+    /// within [`CZERO_RADIUS`] of `θ`, if there is one (see [`Expansion`]).
+    fn near_zero(&self, theta: f64) -> Option<([f64; 4], [f64; 4])> {
+        let (i, t) = (0..2)
+            .map(|i| (i, crate::ik::types::wrap_angle(theta - self.zeros[i])))
+            .find(|(_, t)| t.abs() <= CZERO_RADIUS)?;
+        let x = self.expansions[i]
+            .get_or_init(|| Expansion::at(self, self.zeros[i]))
+            .as_ref()?;
+        Some(x.eval(t, self.h))
+    }
+}
+
+/// Within this distance (radians) of a zero of `C` the local evaluations also try the
+/// expansion there ([`Expansion`]); the smaller error bound wins.
+const CZERO_RADIUS: f64 = 1e-3;
+
+/// The Taylor coefficients `h_0..h_3` of `H` at a zero `θ*` of `C`, with error bounds. At
+/// `θ*` the local evaluation `F/C²` divides by (nearly) zero, but `F = C² H` with
+/// `C² = g_2 t² + …` (`g_0 = C(θ*)²`, `g_1` of rounding size), so `f_{k+2} = g_2 h_k +
+/// Σ_{i≥3} g_i h_{k+2−i} + g_1 h_{k+1} + g_0 h_{k+2}`: the last two terms are bounded with the
+/// global bounds `|h_j| ≤ norms_j / j!` and counted as error, and `h_k` follows from the
+/// series of `F` and `C²` (fifth order) without dividing by `C(θ*)`.
+#[derive(Clone, Copy, Debug)]
+struct Expansion {
+    h: [f64; 4],
+    e: [f64; 4],
+}
+
+impl Expansion {
+    fn at(lc: &Local<'_>, theta: f64) -> Option<Expansion> {
+        let (s, c) = theta.sin_cos();
+        let (f, g) = series_f_g::<6>(lc.p, lc.y, lc.k, s, c);
+        let mut bound = [0.0; 6];
+        let mut fact = 1.0;
+        for (j, (b, norm)) in bound.iter_mut().zip(&lc.h.norms).enumerate() {
+            if j > 0 {
+                fact *= j as f64;
+            }
+            *b = norm / fact * (1.0 + 1e-12);
+        }
+        let g2 = g.v[2];
+        // Also refuses NaN.
+        if g2.is_nan() || g2 <= g.e[2] {
+            return None;
+        }
+        let mut x = Expansion {
+            h: [0.0; 4],
+            e: [0.0; 4],
+        };
+        for kk in 0..4 {
+            let (mut num, mut size) = (f.v[kk + 2], f.v[kk + 2].abs());
+            let mut err = f.e[kk + 2]
+                + (g.v[0].abs() + g.e[0]) * bound[kk + 2]
+                + (g.v[1].abs() + g.e[1]) * bound[kk + 1];
+            for i in 3..=kk + 2 {
+                let t = g.v[i] * x.h[kk + 2 - i];
+                num -= t;
+                size += t.abs();
+                err += g.v[i].abs() * x.e[kk + 2 - i] + g.e[i] * x.h[kk + 2 - i].abs();
+            }
+            let hk = num / g2;
+            x.h[kk] = hk;
+            x.e[kk] = 2.0 * (err + hk.abs() * g.e[2] + (kk + 2) as f64 * U * size) / g2
+                + 2.0 * U * hk.abs();
+        }
+        x.h.iter()
+            .chain(x.e.iter())
+            .all(|v| v.is_finite())
+            .then_some(x)
+    }
+
+    /// `H^(j)(θ* + t)`, `j = 0..=3`, with error bounds: the cubic Taylor polynomial and its
+    /// derivatives, plus the remainder `norms_4 |t|^(4−j)/(4−j)!`.
+    fn eval(&self, t: f64, h: &HPoly) -> ([f64; 4], [f64; 4]) {
+        let mut d = [0.0; 4];
+        let mut e = [0.0; 4];
+        let at = t.abs();
+        for j in 0..4 {
+            // Σ_{k≥j} h_k k!/(k−j)! t^(k−j), by Horner from the top.
+            let (mut v, mut err, mut size) = (0.0, 0.0, 0.0);
+            for kk in (j..4).rev() {
+                let mut w = 1.0;
+                for m in 0..j {
+                    w *= (kk - m) as f64;
+                }
+                v = v * t + w * self.h[kk];
+                err = err * at + w * self.e[kk];
+                size = size * at + (w * self.h[kk]).abs();
+            }
+            let mut rem = h.norms[4];
+            for m in 1..=(4 - j) {
+                rem *= at / m as f64;
+            }
+            d[j] = v;
+            e[j] = err + rem + 8.0 * U * size;
+        }
+        (d, e)
+    }
 }
 
 /// `e` (an evaluation at `θ`) with `H` and `H'` from the scalar formulas of the module docs
 /// on jets: error bounds relative to the *local* size of the terms, which on the arcs
 /// `|A| ≤ L` is far below the coefficients' scale. Where `C ≈ 0` makes the local bounds
-/// useless, the coefficients' are kept (both are rigorous; the smaller is taken).
-fn sharpen(e: &mut Eval, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) {
+/// useless, the expansion at the zero of `C` ([`Expansion`]) or the coefficients' are kept
+/// (all are rigorous; the smallest bound is taken).
+fn sharpen(e: &mut Eval, lc: &Local<'_>) {
     if e.sharp {
         return;
     }
     e.sharp = true;
     let (s, c) = e.sc;
-    if let Some((v, ev)) = local_series::<2>(p, y, k, s, c) {
-        for j in 0..2 {
-            if ev[j] < e.e[j] {
-                e.d[j] = v[j];
-                e.e[j] = ev[j];
-            }
+    if let Some((v, ev)) = local_series::<2>(lc.p, lc.y, lc.k, s, c) {
+        take_tighter(e, &v, &ev);
+    }
+    if let Some((v, ev)) = lc.near_zero(e.theta) {
+        take_tighter(e, &v[..2], &ev[..2]);
+    }
+}
+
+/// `e`'s components `0..v.len()` replaced by `v` where `ev` bounds their error tighter.
+fn take_tighter(e: &mut Eval, v: &[f64], ev: &[f64]) {
+    for j in 0..v.len() {
+        if ev[j] < e.e[j] {
+            e.d[j] = v[j];
+            e.e[j] = ev[j];
         }
     }
 }
 
 /// `e` with `H` to `H'''` from the scalar formulas on third-order series where that is
 /// tighter: near clustered roots `H''` and `H'''` from the coefficients carry errors of the
-/// coefficients' scale, which forces arcs far narrower than the roots' spacing.
-fn sharpen_deep(e: &mut Eval, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths) {
+/// coefficients' scale, which forces arcs far narrower than the roots' spacing. Near a zero
+/// of `C`, the expansion there too ([`Expansion`]).
+fn sharpen_deep(e: &mut Eval, lc: &Local<'_>) {
     if e.deep {
         return;
     }
+    sharpen(e, lc);
     e.deep = true;
-    e.sharp = true;
     let (s, c) = e.sc;
-    if let Some((v, ev)) = local_series::<4>(p, y, k, s, c) {
-        for j in 0..4 {
-            if ev[j] < e.e[j] {
-                e.d[j] = v[j];
-                e.e[j] = ev[j];
-            }
-        }
+    if let Some((v, ev)) = local_series::<4>(lc.p, lc.y, lc.k, s, c) {
+        take_tighter(e, &v, &ev);
+    }
+    if let Some((v, ev)) = lc.near_zero(e.theta) {
+        take_tighter(e, &v, &ev);
     }
 }
 
-/// `H` and its derivatives of orders `1..N` at the angle whose sine and cosine are `s`, `c`,
-/// from the scalar formulas on Taylor series of order `N − 1`, with their error bounds;
-/// `None` where `C²` is not above its own error bound.
-fn local_series<const N: usize>(
+/// The Taylor series (order `N − 1`) of `F = Xc² + Xs² − Dt²` and of `C²` at the angle whose
+/// sine and cosine are `s`, `c`, from the scalar formulas of the module docs, with their
+/// error bounds.
+fn series_f_g<const N: usize>(
     p: &[f64; 3],
     y: &[f64; 3],
     k: &ArticulatedLengths,
     s: f64,
     c: f64,
-) -> Option<([f64; N], [f64; N])> {
+) -> (J<N>, J<N>) {
     // Taylor coefficients of cos and sin at θ: the derivatives cycle (c, −s, −c, s) / k!.
     let cycle_c = [c, -s, -c, s];
     let cycle_s = [s, c, -s, -c];
@@ -585,6 +726,20 @@ fn local_series<const N: usize>(
     let xc = qg.scale(2.0 * b).sub(&a_.mul(&r2).scale(2.0 * yz));
     let xs = a_.mul(&b_).mul(&r2).scale(2.0).sub(&a.mul(&qg).scale(2.0));
     let f = xc.mul(&xc).add(&xs.mul(&xs)).sub(&dt.mul(&dt));
+    (f, cc)
+}
+
+/// `H` and its derivatives of orders `1..N` at the angle whose sine and cosine are `s`, `c`,
+/// from the scalar formulas on Taylor series of order `N − 1`, with their error bounds;
+/// `None` where `C²` is not above its own error bound.
+fn local_series<const N: usize>(
+    p: &[f64; 3],
+    y: &[f64; 3],
+    k: &ArticulatedLengths,
+    s: f64,
+    c: f64,
+) -> Option<([f64; N], [f64; N])> {
+    let (f, cc) = series_f_g::<N>(p, y, k, s, c);
     let (ef, eg) = (f.e, cc.e);
     let (f, g) = (f.v, cc.v);
     // Series division H = F/G: h_k = (f_k − Σ_{i<k} h_i g_{k−i}) / g_0. First order in the
@@ -1167,6 +1322,7 @@ pub fn roots(
     } else {
         1
     };
+    let lc = Local::new(p, y, k, &h);
     let mut n_windows = 0;
     let mut found = [[(0.0f64, 0.0f64); 2]; MAX_ROOTS];
     // Reused across the segments and passes; `MAX_ARCS` and `STACK` bound their growth.
@@ -1179,8 +1335,7 @@ pub fn roots(
         let first_root = nroots;
         let mut pass = 0;
         while let Err(stuck) = isolate_less_windows(
-            &h,
-            (p, y, k),
+            &lc,
             b,
             &windows[..n_windows],
             (&mut found, &mut nroots),
@@ -1224,14 +1379,12 @@ pub fn roots(
 /// The roots of `H` on the base segment `b` less the windows (sorted, disjoint; those of
 /// other segments are ignored), appended to `found`: each piece between windows on its own.
 fn isolate_less_windows(
-    h: &HPoly,
-    pose: (&[f64; 3], &[f64; 3], &ArticulatedLengths),
+    lc: &Local<'_>,
     b: &Segment,
     windows: &[Window],
     (found, nroots): (&mut [[(f64, f64); 2]; MAX_ROOTS], &mut usize),
     (arcs, stack): (&mut Vec<Arc>, &mut Vec<Piece>),
 ) -> Result<(), Stuck> {
-    let (p, y, k) = pose;
     let mut from = b.lo;
     let mut pieces = [(0.0, 0.0); MAX_WINDOWS + 1];
     let mut n_pieces = 0;
@@ -1262,7 +1415,7 @@ fn isolate_less_windows(
             shoulder: b.shoulder,
             whole: b.whole && !split,
         };
-        isolate(h, p, y, k, &seg, found, nroots, arcs, stack)?;
+        isolate(lc, &seg, found, nroots, arcs, stack)?;
     }
     Ok(())
 }
@@ -1309,18 +1462,15 @@ fn add_window(
 /// The roots of `H` on one segment, appended to `found` (`nroots` of them so far): the grid
 /// arcs bisected until excluded or monotone, then the sweep over the classified arcs (see the
 /// module docs). `Err` says where it got stuck, if at a point.
-#[allow(clippy::too_many_arguments)]
 fn isolate(
-    h: &HPoly,
-    p: &[f64; 3],
-    y: &[f64; 3],
-    k: &ArticulatedLengths,
+    lc: &Local<'_>,
     seg: &Segment,
     found: &mut [[(f64, f64); 2]; MAX_ROOTS],
     nroots: &mut usize,
     arcs: &mut Vec<Arc>,
     stack: &mut Vec<Piece>,
 ) -> Result<(), Stuck> {
+    let h = lc.h;
     let certain = |v: (f64, f64)| v.0.abs() > v.1;
     let stuck_at = |at: f64| Stuck {
         why: GiveUp::NearDoubleRoot,
@@ -1356,14 +1506,14 @@ fn isolate(
             // undecided (both bounds are rigorous, the local ones tighter on the arcs).
             let mut kind = classify(h, &el, &eh, 0.5 * (hi - lo));
             if kind.is_none() && !(el.sharp && eh.sharp) {
-                sharpen(&mut el, p, y, k);
-                sharpen(&mut eh, p, y, k);
+                sharpen(&mut el, lc);
+                sharpen(&mut eh, lc);
                 kind = classify(h, &el, &eh, 0.5 * (hi - lo));
             }
             // Narrow and still undecided: clustered roots; the third-order local series.
             if kind.is_none() && hi - lo < DEEP_ARC && !(el.deep && eh.deep) {
-                sharpen_deep(&mut el, p, y, k);
-                sharpen_deep(&mut eh, p, y, k);
+                sharpen_deep(&mut el, lc);
+                sharpen_deep(&mut eh, lc);
                 kind = classify(h, &el, &eh, 0.5 * (hi - lo));
             }
             match kind {
@@ -1373,7 +1523,7 @@ fn isolate(
                     }
                     // A run of monotone arcs must start at a certain sign of H.
                     if matches!(kind, Kind::Monotone(_)) && !certain((el.d[0], el.e[0])) {
-                        sharpen(&mut el, p, y, k);
+                        sharpen(&mut el, lc);
                     }
                     arcs.push(Arc {
                         lo,
@@ -1432,7 +1582,7 @@ fn isolate(
     }
     if let Some(r) = run {
         if !certain((e_lo.d[0], e_lo.e[0])) {
-            sharpen(&mut e_lo, p, y, k);
+            sharpen(&mut e_lo, lc);
         }
         let v_end = (e_lo.d[0], e_lo.e[0]);
         if !certain(v_end) {
@@ -1446,6 +1596,78 @@ fn isolate(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The expansion at a zero of `C` ([`Expansion`]) against the two other evaluations,
+    /// each within the sum of the error bounds: the local series of order 3 where it is
+    /// accurate (at 1e-4 to 1e-3 rad from the zero) and the coefficients (everywhere within
+    /// the expansion's radius); and at the zero itself, where the local series fails, the
+    /// expansion's bound stays far below the coefficients'.
+    #[test]
+    fn expansion_at_the_zeros_of_c_agrees_with_the_other_evaluations() {
+        let k = ArticulatedLengths {
+            l1: 0.2,
+            l2: 1.0,
+            l3: 0.8,
+            l: 0.041,
+        };
+        let mut seed = 5u64;
+        let mut next = || {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut checked = 0;
+        for _ in 0..40 {
+            let p = [3.0 * next() - 1.5, 3.0 * next() - 1.5, 3.0 * next() - 1.5];
+            let v = [2.0 * next() - 1.0, 2.0 * next() - 1.0, 2.0 * next() - 1.0];
+            let n = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+            let y = [v[0] / n, v[1] / n, v[2] / n];
+            let Some(h) = build(&p, &y, &k) else {
+                continue;
+            };
+            let lc = Local::new(&p, &y, &k, &h);
+            for z in lc.zeros {
+                for t in [-9.9e-4, -3e-4, -1e-4, -1e-6, 0.0, 1e-6, 1e-4, 3e-4, 9.9e-4] {
+                    let theta = z + t;
+                    let Some((d, e)) = lc.near_zero(theta) else {
+                        panic!("no expansion at {theta} (zero {z})");
+                    };
+                    let co = coarse(&h, theta);
+                    for j in 0..4 {
+                        assert!(
+                            (d[j] - co.d[j]).abs() <= e[j] + co.e[j],
+                            "order {j} at zero + {t}: {} ± {} vs coefficients {} ± {}",
+                            d[j],
+                            e[j],
+                            co.d[j],
+                            co.e[j]
+                        );
+                    }
+                    let (s, c) = theta.sin_cos();
+                    if t.abs() >= 1e-4
+                        && let Some((v, ev)) = local_series::<4>(&p, &y, &k, s, c)
+                    {
+                        for j in 0..4 {
+                            assert!(
+                                (d[j] - v[j]).abs() <= e[j] + ev[j],
+                                "order {j} at zero + {t}: {} ± {} vs local {} ± {}",
+                                d[j],
+                                e[j],
+                                v[j],
+                                ev[j]
+                            );
+                        }
+                        checked += 1;
+                    }
+                    if t == 0.0 {
+                        assert!(e[0] < 1e-3 * co.e[0], "{} vs {}", e[0], co.e[0]);
+                    }
+                }
+            }
+        }
+        assert!(checked >= 300, "{checked}");
+    }
 
     /// Windows stay inside their base segment, sorted and disjoint: a new one merges with
     /// every window of its segment it overlaps or touches, windows of the other segment are
@@ -1498,7 +1720,7 @@ mod tests {
     /// The sharpest evaluation at `θ`: coefficients, then the local jets.
     fn local(h: &HPoly, p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, theta: f64) -> Eval {
         let mut e = coarse(h, theta);
-        sharpen(&mut e, p, y, k);
+        sharpen(&mut e, &Local::new(p, y, k, h));
         e
     }
 

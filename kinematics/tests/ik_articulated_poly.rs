@@ -176,15 +176,17 @@ fn polynomial_matches_subdivision_on_every_family() {
 
 /// Poses that once cost the subdivision milliseconds, now certified by the polynomial path
 /// with the same solution set as the subdivision: two of the benchmark's random poses
-/// (four θ1 roots within 3e-5 rad, separated in 1-D by the third-order local series), and
+/// (four θ1 roots within 3e-5 rad, separated in 1-D by the third-order local series);
 /// three nearly straight elbows (two solutions about to merge) whose θ1 windows are
 /// searched in 2-D (should the 1-D isolation one day separate them, the window count
-/// assertion is the one to revisit, not the solution sets).
+/// assertion is the one to revisit, not the solution sets); two random poses whose
+/// isolation passes next to a zero of `C` (the expansion there); and two random poses with
+/// a root where the closed-form recovery is ill-conditioned (`Dt ≈ 0`: ψ found in 2-D).
 #[test]
 fn clustered_and_merging_roots_are_certified_by_the_polynomial_path() {
     let r = robot("articulated-duj");
     let solver = CompleteSolver::new(&r).unwrap();
-    let cases: [([f64; 6], bool); 5] = [
+    let cases: [([f64; 6], bool); 9] = [
         (
             [
                 -1.794514003328478,
@@ -239,6 +241,50 @@ fn clustered_and_merging_roots_are_certified_by_the_polynomial_path() {
                 -2.477189273599496,
             ],
             true,
+        ),
+        (
+            [
+                2.5135823339355,
+                -0.7259843992567396,
+                0.5970995621435122,
+                2.5585531195271507,
+                -0.09686965575526685,
+                1.5828586182215334,
+            ],
+            false,
+        ),
+        (
+            [
+                -1.6125672324907065,
+                -0.6871682777455947,
+                -0.05947105894376836,
+                0.45249454088261887,
+                -1.5536052306689299,
+                1.5895578239271435,
+            ],
+            false,
+        ),
+        (
+            [
+                0.683974708605422,
+                -2.853422071842248,
+                3.0733577284818567,
+                -0.5317454015135312,
+                0.3306636475981697,
+                2.6366592799870485,
+            ],
+            false,
+        ),
+        (
+            [
+                -2.141699312990101,
+                -1.0180313990008418,
+                -1.9884489128604375,
+                2.184869086443877,
+                0.9608362386837275,
+                -2.1240514017316814,
+            ],
+            false,
         ),
     ];
     for (q, windowed) in cases {

@@ -74,7 +74,13 @@
 //! (`sharpen_deep`): near clustered roots the coefficients' `H''` and `H'''` carry errors of
 //! the coefficients' scale (about 1e-7 of it), which would force arcs far narrower than
 //! the roots' spacing (a benchmark pose with four roots within 3e-5 rad needed 1,290 arcs
-//! with them, 153 with the local ones).
+//! with them, 153 with the local ones). Within 1e-3 rad of a zero of `C` (the azimuth of
+//! `ŷ_h`, where `F/C²` divides by nearly zero and the local bounds explode) the Taylor
+//! coefficients of `H` at the zero itself come from the series of `F` and `C²` shifted by two
+//! orders (`F = C² H`, `C² = g₂t² + …`; the rounding-size `g₀`, `g₁` terms bounded with the
+//! global norms), and `H` to `H'''` near it from that cubic with the remainder bounded by
+//! `M4` (`Expansion`); without it, one random pose in about 3,000 got stuck there and paid
+//! the subdivision (2 ms).
 //!
 //! *Taylor bound.* The third derivative is bounded globally by `M3 = Σ k³ (|c_k| + |s_k| +
 //! err_k)` from the coefficients of `H` (products on fixed arrays, exact division by `C` twice
@@ -1134,6 +1140,11 @@ pub struct ArmRoot {
     /// point (for the caller to polish on the 2-D reduced system, checking that the result
     /// stays in the bracket).
     pub refined: bool,
+    /// Whether `x[1]`, `x[2]` and `sigma` come from the closed-form recovery; `false` where
+    /// that is ill-conditioned at the refined θ1 (`C` or `Dt` near 0): then they are NaN and
+    /// the caller finds the root's ψ and σ in 2-D from [`psi_candidates`], keeping only a
+    /// root whose θ1 stays in the bracket.
+    pub recovered: bool,
 }
 
 impl ArmRoot {
@@ -1143,6 +1154,7 @@ impl ArmRoot {
         sigma: 0.0,
         bracket: [(0.0, 0.0); 2],
         refined: false,
+        recovered: false,
     };
 
     /// Whether `theta1` (radians, any turn) lies in [`ArmRoot::bracket`].
@@ -1200,7 +1212,32 @@ fn recover(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, t1: f64) -> Optio
         sigma: kk.signum(),
         bracket: [(t1, 0.0); 2],
         refined: false,
+        recovered: true,
     })
+}
+
+/// Starting points `(σ, ψ)` for a 2-D search of the root of the reduced system at `theta1`
+/// (radians) where the closed-form recovery is ill-conditioned: equation (I),
+/// `2A²(B cψ + y_z sψ) = L²C² − 2A²`, i.e. `cos(ψ − φ) = R` with `φ = atan2(y_z, B)`, gives
+/// the two ψ (R clamped to [−1, 1]), and `σ = sign(A/C)`. `None` where `A` or `C` is 0.
+pub fn psi_candidates(
+    p: &[f64; 3],
+    y: &[f64; 3],
+    k: &ArticulatedLengths,
+    theta1: f64,
+) -> Option<(f64, [f64; 2])> {
+    let q = at_theta(p, y, k, theta1);
+    let (s1, c1) = theta1.sin_cos();
+    let b_ = c1 * y[0] + s1 * y[1];
+    let rb = b_.hypot(y[2]);
+    if q.a_ == 0.0 || q.c_ == 0.0 || rb == 0.0 {
+        return None;
+    }
+    let aa = q.a_ * q.a_;
+    let r = ((k.l * k.l * q.c_ * q.c_ - 2.0 * aa) / (2.0 * aa * rb)).clamp(-1.0, 1.0);
+    let (phi, alpha) = (y[2].atan2(b_), r.acos());
+    let sigma = (q.a_ / q.c_).signum();
+    (phi.is_finite() && alpha.is_finite()).then_some((sigma, [phi + alpha, phi - alpha]))
 }
 
 /// Most θ1 windows per pose that [`roots`] leaves to a 2-D search.
@@ -1350,7 +1387,8 @@ pub fn roots(
         }
     }
     // Each root at its bracket's secant point, for the caller to polish; refined here on H
-    // first where the closed-form recovery is ill-conditioned at that point.
+    // first where the closed-form recovery is ill-conditioned at that point (and left to the
+    // caller's 2-D search where it still is at the refined root).
     for (o, &[(lo, flo), (hi, fhi)]) in out.iter_mut().zip(&found[..nroots]) {
         let mut t = lo + (hi - lo) * (flo / (flo - fhi));
         if !(t > lo && t < hi) {
@@ -1359,15 +1397,23 @@ pub fn roots(
         let bracket = [(lo, flo), (hi, fhi)];
         *o = match recover(p, y, k, crate::ik::types::wrap_angle(t)) {
             Some(r) => ArmRoot { bracket, ..r },
-            None => refine_root(
-                p,
-                y,
-                k,
-                &ArmRoot {
-                    bracket,
-                    ..ArmRoot::EMPTY
-                },
-            )?,
+            None => {
+                let t1 = crate::ik::types::wrap_angle(refine(p, y, k, bracket[0], bracket[1]));
+                match recover(p, y, k, t1) {
+                    Some(r) => ArmRoot {
+                        bracket,
+                        refined: true,
+                        ..r
+                    },
+                    None => ArmRoot {
+                        x: [t1, f64::NAN, f64::NAN],
+                        sigma: f64::NAN,
+                        bracket,
+                        refined: true,
+                        recovered: false,
+                    },
+                }
+            }
         };
     }
     Ok(Isolation {
@@ -1667,6 +1713,29 @@ mod tests {
             }
         }
         assert!(checked >= 300, "{checked}");
+    }
+
+    /// At every root, one of the two ψ of equation (I) ([`psi_candidates`]) is the root's ψ
+    /// from the closed-form recovery, with the same offset class.
+    #[test]
+    fn psi_candidates_hold_each_roots_psi() {
+        let (p, y, k) = setup();
+        let mut out = [ArmRoot::EMPTY; MAX_ROOTS];
+        let mut windows = [Window::EMPTY; MAX_WINDOWS];
+        let n = roots(&p, &y, &k, &mut out, &mut windows).unwrap().roots;
+        assert!(n >= 2);
+        for r in &out[..n] {
+            let r = refine_root(&p, &y, &k, r).unwrap();
+            assert!(r.recovered);
+            let psi = r.x[1] + r.x[2];
+            let (sigma, psis) = psi_candidates(&p, &y, &k, r.x[0]).unwrap();
+            assert_eq!(sigma, r.sigma);
+            assert!(
+                psis.iter()
+                    .any(|c| crate::ik::types::wrap_angle(c - psi).abs() < 1e-6),
+                "ψ = {psi}, candidates {psis:?}"
+            );
+        }
     }
 
     /// Windows stay inside their base segment, sorted and disjoint: a new one merges with

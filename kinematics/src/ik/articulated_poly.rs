@@ -108,12 +108,15 @@
 //! half-width 1e-4 rad around it (merged with any window it touches) becomes a [`Window`],
 //! and the isolation restarts on the rest of that segment, whose pieces must then start and
 //! end at certain signs of `H`. At most [`MAX_WINDOWS`] windows; the caller (the complete
-//! solver) searches each in 2-D, where such roots are far apart in ψ. A root with `|C|` or
-//! `|Dt|` too small to recover from (the `τ = c5 c6 = 0` family at `C = 0`, where `k = A/C`
-//! is ∞), a degenerate `H` (`ŷ` vertical), more windows than allowed — each makes [`roots`]
-//! give up with a reason, and the caller runs the interval subdivision instead. So an answer
-//! from here is certified whenever it is given: every root of `H` outside the windows is
-//! listed, and the windows' roots are the caller's.
+//! solver) searches each in 2-D, where such roots are far apart in ψ. A root whose
+//! closed-form recovery stays ill-conditioned after refinement (`|C|` or `|Dt|` too small:
+//! `k = A/C` or Cramer's rule) is returned without ψ ([`ArmRoot::recovered`]); the caller
+//! finds its ψ and σ by Newton in 2-D from the two ψ of equation (I) ([`psi_candidates`])
+//! and keeps the limit only if its θ1 stays in the bracket (a simple root of `H` has one ψ
+//! and σ). A degenerate `H` (`ŷ` vertical), more windows than allowed, too many roots —
+//! each makes [`roots`] give up with a reason, and the caller runs the interval subdivision
+//! instead. So an answer from here is certified whenever it is given: every root of `H`
+//! outside the windows is listed, and the windows' roots are the caller's.
 
 use std::f64::consts::PI;
 
@@ -960,7 +963,8 @@ pub enum GiveUp {
     /// Two roots of `H` closer than [`MIN_ARC`] (a near-double root), or a root within the
     /// rounding bound of an arc end.
     NearDoubleRoot,
-    /// A root with `C ≈ 0` (the `τ = c5 c6 = 0` family) or `Dt ≈ 0`.
+    /// A root with `C ≈ 0` (the `τ = c5 c6 = 0` family) or `Dt ≈ 0` ([`refine_root`]'s
+    /// closed-form recovery).
     IllConditionedRoot,
     /// More than [`MAX_ROOTS`] roots (impossible in exact arithmetic).
     TooManyRoots,

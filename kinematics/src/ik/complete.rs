@@ -96,10 +96,13 @@
 //! there, as `N = |ẑ_F + ŷ| ≥ |C| > 0` once `C = e⊥·ŷ` is proven nonzero on the window), the
 //! offset class fixed by the sign of `A/C` where `A` keeps its sign, and ψ restricted to the
 //! two intervals where equation (I) can hold (`cos(ψ − φ) = R`, enclosed in interval
-//! arithmetic); the window search must be a proof within 400 boxes. Where that path gives up
-//! (a window not resolved, a root at the wrist singularity `c5 c6 ≈ 0`, a root giving no
-//! FK-verified solution; the reason is in [`CompleteSolve::polynomial_gave_up`]) the
-//! subdivision below runs instead;
+//! arithmetic); the window search must be a proof within 400 boxes. A certified root whose
+//! closed-form recovery is ill-conditioned (`Dt ≈ 0`) gets its ψ by Newton on chart 1 from
+//! the two ψ of equation (I), kept only if θ1 stays in the root's bracket. Where that path
+//! gives up (a window not resolved — in practice one containing a zero of `C`, i.e. a
+//! solution within about 0.005 of the wrist singularity `c5 c6 = 0` —, a root at that
+//! singularity, a root giving no FK-verified solution; the reason is in
+//! [`CompleteSolve::polynomial_gave_up`]) the subdivision below runs instead;
 //! [`CompleteSolver::solve_subdivision`] runs only the subdivision (the tests' oracle).
 //!
 //! *Articulated, subdivision*: for each chart and label the domain is covered by boxes — chart 1 only on
@@ -154,12 +157,18 @@
 //! uniform in `[−π, π)`; each pose's time the minimum of 3 runs, on the 2-core development
 //! machine while other builds ran)
 //! Cartesian and Cylindrical II ≈ 5 µs median, 6 µs p99; Cylindrical I 16 µs median, 28 µs
-//! p99; spherical 25 µs median, 28 µs p99. Articulated 160 µs median, 7.9 ms p99, 61 ms max
-//! (boxes: 133 median, 1,592 p99, 11,104 max; none hit [`MAX_BOXES`], none uncertified). The
-//! tail is near-double roots: poses generated with θ3 exactly 0 or 180° (the arm's elbow
-//! singularity, regular for the whole robot because of the offset) put two solutions within
-//! far less than a box width of each other, and Krawczyk needs boxes narrower than their
-//! separation (1–4 µs per box there, where the dual-interval Jacobian is evaluated). The
+//! p99; spherical 25 µs median, 28 µs p99 (an older run). Articulated, re-run 2026-12-15 with
+//! the θ1 polynomial first: 11 µs median, 2.2 ms p99, 41 ms max (subdivision boxes: 0 median,
+//! 804 p99, 9,512 max; none hit [`MAX_BOXES`], none uncertified); the tail is the poses the
+//! polynomial path leaves to the subdivision — this family's exact ±90° wrist angles put
+//! solutions on the wrist singularity `c5 c6 = 0`, and exact 0 or 180° elbows put two
+//! solutions within far less than a box width of each other (θ3 at the arm's elbow
+//! singularity, regular for the whole robot because of the offset), where Krawczyk needs
+//! boxes narrower than their separation (1–4 µs per box there, where the dual-interval
+//! Jacobian is evaluated). On uniformly random poses the polynomial path answers all but
+//! about one in 15,000 (30,720 poses measured: two, both with a solution within 0.002 of
+//! `c5 c6 = 0`, 3.2–3.4 ms; every other pose at most 160 µs in
+//! [`crate::ik::prepared::PreparedSolver::solve_all`], generated robot, minimum of 3). The
 //! worst case per articulated pose is [`MAX_BOXES`] Krawczyk tests plus 256 leftover Newton
 //! runs plus the FK checks of the candidates: about 20,000 × 4 µs ≈ 80 ms.
 //! [`fast_path_certificate`] (≈ 0.2 µs, 1 µs articulated) tells a driver when the iterative

@@ -1176,11 +1176,33 @@ pub fn refine_root(
     k: &ArticulatedLengths,
     r: &ArmRoot,
 ) -> Result<ArmRoot, GiveUp> {
+    let out = refined(p, y, k, r);
+    if out.recovered {
+        Ok(out)
+    } else {
+        Err(GiveUp::IllConditionedRoot)
+    }
+}
+
+/// [`refine_root`] without the error: where the closed-form recovery is ill-conditioned at
+/// the refined θ1, the root is returned without it ([`ArmRoot::recovered`] false, `x[1]`,
+/// `x[2]` and `sigma` NaN).
+pub fn refined(p: &[f64; 3], y: &[f64; 3], k: &ArticulatedLengths, r: &ArmRoot) -> ArmRoot {
     let t1 = crate::ik::types::wrap_angle(refine(p, y, k, r.bracket[0], r.bracket[1]));
-    let mut out = recover(p, y, k, t1).ok_or(GiveUp::IllConditionedRoot)?;
-    out.bracket = r.bracket;
-    out.refined = true;
-    Ok(out)
+    match recover(p, y, k, t1) {
+        Some(o) => ArmRoot {
+            bracket: r.bracket,
+            refined: true,
+            ..o
+        },
+        None => ArmRoot {
+            x: [t1, f64::NAN, f64::NAN],
+            sigma: f64::NAN,
+            bracket: r.bracket,
+            refined: true,
+            recovered: false,
+        },
+    }
 }
 
 /// Whether the arm's closed-form recovery from θ1 is well conditioned there (`C`, `Dt` and
@@ -1401,23 +1423,15 @@ pub fn roots(
         let bracket = [(lo, flo), (hi, fhi)];
         *o = match recover(p, y, k, crate::ik::types::wrap_angle(t)) {
             Some(r) => ArmRoot { bracket, ..r },
-            None => {
-                let t1 = crate::ik::types::wrap_angle(refine(p, y, k, bracket[0], bracket[1]));
-                match recover(p, y, k, t1) {
-                    Some(r) => ArmRoot {
-                        bracket,
-                        refined: true,
-                        ..r
-                    },
-                    None => ArmRoot {
-                        x: [t1, f64::NAN, f64::NAN],
-                        sigma: f64::NAN,
-                        bracket,
-                        refined: true,
-                        recovered: false,
-                    },
-                }
-            }
+            None => refined(
+                p,
+                y,
+                k,
+                &ArmRoot {
+                    bracket,
+                    ..ArmRoot::EMPTY
+                },
+            ),
         };
     }
     Ok(Isolation {

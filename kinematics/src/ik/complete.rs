@@ -2346,38 +2346,7 @@ fn articulated_polynomial(
         // (`!r.refined`) the result counts only if it stays in the bracket (then it is the
         // bracket's one root of H) where the recovery is well conditioned; otherwise θ1 is
         // refined on H first, and the closed-form recovery kept if Newton does not settle.
-        if !r.recovered {
-            // The closed-form recovery is ill-conditioned at this root (C or Dt near 0): its
-            // ψ and σ by Newton on chart 1 from the two ψ of equation (I); a limit whose θ1
-            // stays in the bracket is the bracket's one root (a simple root of H: one ψ, σ).
-            let found = articulated_poly::psi_candidates(&p, &y, &lengths, r.x[0]).and_then(
-                |(sigma, psis)| {
-                    psis.into_iter().find_map(|psi| {
-                        polish(&articulated_poly::ArmRoot {
-                            x: [r.x[0], 0.0, psi],
-                            sigma,
-                            ..*r
-                        })
-                        .filter(|&(t1, _)| r.in_bracket(t1))
-                    })
-                },
-            );
-            let Some((t1, x)) = found else {
-                return Ok(Err(format!(
-                    "the certified root θ1 = {:.12} of the θ1 polynomial: no ψ found in 2-D where its closed-form recovery is ill-conditioned",
-                    r.x[0]
-                )));
-            };
-            let before = stats.solutions.len() + stats.singular_continua.len();
-            finish(setup, &[Candidate::isolated(x)], stats)?;
-            if stats.solutions.len() + stats.singular_continua.len() == before {
-                return Ok(Err(format!(
-                    "the certified root θ1 = {t1:.12} of the θ1 polynomial gave no new FK-verified solution"
-                )));
-            }
-            continue;
-        }
-        let quick = if r.refined {
+        let quick = if r.refined || !r.recovered {
             None
         } else {
             polish(r).filter(|&(t1, _)| {
@@ -2390,12 +2359,36 @@ fn articulated_polynomial(
                 let r = if r.refined {
                     *r
                 } else {
-                    match articulated_poly::refine_root(&p, &y, &lengths, r) {
-                        Ok(r) => r,
-                        Err(why) => return Ok(Err(why.to_string())),
-                    }
+                    articulated_poly::refined(&p, &y, &lengths, r)
                 };
-                polish(&r).map_or(r.x, |(_, x)| x)
+                if r.recovered {
+                    polish(&r).map_or(r.x, |(_, x)| x)
+                } else {
+                    // The closed-form recovery is ill-conditioned at this root (C or Dt near
+                    // 0): its ψ and σ by Newton on chart 1 from the two ψ of equation (I); a
+                    // limit whose θ1 stays in the bracket is the bracket's one root (a simple
+                    // root of H has one ψ and σ).
+                    let found = articulated_poly::psi_candidates(&p, &y, &lengths, r.x[0])
+                        .and_then(|(sigma, psis)| {
+                            psis.into_iter().find_map(|psi| {
+                                polish(&articulated_poly::ArmRoot {
+                                    x: [r.x[0], 0.0, psi],
+                                    sigma,
+                                    ..r
+                                })
+                                .filter(|&(t1, _)| r.in_bracket(t1))
+                            })
+                        });
+                    match found {
+                        Some((_, x)) => x,
+                        None => {
+                            return Ok(Err(format!(
+                                "the certified root θ1 = {:.12} of the θ1 polynomial: no ψ found in 2-D where its closed-form recovery is ill-conditioned",
+                                r.x[0]
+                            )));
+                        }
+                    }
+                }
             }
         };
         let before = stats.solutions.len() + stats.singular_continua.len();

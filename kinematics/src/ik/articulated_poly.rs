@@ -1674,13 +1674,8 @@ mod tests {
             l3: 0.8,
             l: 0.041,
         };
-        let mut seed = 5u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::ik::numeric::SplitMix64::new(5);
+        let mut next = || rng.next_f64();
         let mut checked = 0;
         for _ in 0..40 {
             let p = [3.0 * next() - 1.5, 3.0 * next() - 1.5, 3.0 * next() - 1.5];

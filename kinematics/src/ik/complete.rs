@@ -2962,13 +2962,8 @@ mod tests {
         let ArmLengths::Articulated { l1, l2, l3 } = solver.structure.arm.lengths else {
             panic!("articulated lengths");
         };
-        let mut seed = 11u64;
-        let mut next = || {
-            seed = seed
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = crate::ik::numeric::SplitMix64::new(11);
+        let mut next = || rng.next_f64();
         let (mut windows_tried, mut roots_seen) = (0, 0);
         for _ in 0..30 {
             let q: Vec<f64> = (0..6).map(|_| (2.0 * next() - 1.0) * PI).collect();

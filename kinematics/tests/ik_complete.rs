@@ -746,3 +746,70 @@ fn restricted_domain_agrees_with_full_domain() {
 fn restricted_domain_agrees_with_full_domain_1000_poses() {
     restricted_vs_full_domain(200);
 }
+
+/// Home-like poses of the articulated offset-DUJ arm are singular configurations (the arm
+/// stretched with the wrist at `c5 c6 = 0`: q = 0, q2 = 30°, q2 = 90°; the flipped wrist
+/// q5 = 90°; `det J` = 0 at the generating configuration, checked here), where the generating
+/// configuration is a multiple root that no interval box around it can certify. The
+/// complete solver must return it (and its wrist twin), decide every box outside small
+/// regions around such roots — no cap hit, no undecided box (before the regions three of
+/// the four poses hit the 20,000-box cap and the fourth left 9,720 boxes undecided) —, and
+/// say why the answer is not certified. Every solution an independent 400-start Levenberg–Marquardt search converges
+/// to is one of the returned ones (loosely: at a singular configuration an FK tolerance pins
+/// the joints down only loosely, see below).
+#[test]
+fn singular_home_poses_are_decided_outside_small_regions() {
+    let robot = robot("articulated-duj");
+    let solver = complete::CompleteSolver::new(&robot).unwrap();
+    let deg = PI / 180.0;
+    let poses = [
+        [0.0; 6],
+        [0.0, 30.0 * deg, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 90.0 * deg, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, 90.0 * deg, 0.0],
+    ];
+    for q in poses {
+        let det = robot.det(&q).unwrap();
+        assert!(det.abs() < 1e-9, "{q:?} is not singular: det J = {det}");
+        let target = robot.fk(&q).unwrap();
+        let answer = solver.solve(&target).unwrap();
+        check_set(&robot, &answer.solutions, &target);
+        assert!(
+            contains(&robot, &answer.solutions, &q, 1e-6),
+            "{q:?}: generating configuration missing from {:?}",
+            answer
+                .solutions
+                .iter()
+                .map(|s| &s.joints)
+                .collect::<Vec<_>>()
+        );
+        assert!(answer.solutions.len() >= 2, "{q:?}: its wrist twin missing");
+        assert!(
+            !answer.capped && answer.unresolved_boxes == 0,
+            "{q:?}: cap {} / {} undecided boxes after {} boxes",
+            answer.capped,
+            answer.unresolved_boxes,
+            answer.boxes
+        );
+        assert!(answer.singular_regions >= 1 && !answer.certified);
+        assert!(answer.singular_radius <= complete::SINGULAR_RADIUS_MAX);
+        let completeness = answer.completeness();
+        assert_eq!(completeness.reasons.len(), 1, "{:?}", completeness.reasons);
+        assert!(
+            completeness.reasons[0].contains("Jacobian is singular"),
+            "{:?}",
+            completeness.reasons
+        );
+        // Within 2e-3: at q5 = 90° the root is of higher order (the residual grows like the
+        // cube of the distance along the flat direction), so points with an FK error below
+        // LM's 1e-10 spread about (1e-10)^(1/3) ≈ 5e-4 rad along it.
+        for s in numeric::many_start(&robot, &target, 400, 17, &NumericOptions::default()) {
+            assert!(
+                same_solution(&robot, &answer.solutions, &s.joints, &target) != Match::None
+                    || contains(&robot, &answer.solutions, &s.joints, 2e-3),
+                "{q:?}: the numeric search found {:?}, not returned",
+                s.joints
+            );
+        }
+    }
+}

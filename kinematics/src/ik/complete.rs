@@ -119,7 +119,17 @@
 //! undecided box at most 0.2 rad wide also gets a Newton run (at most 64 per chart and label);
 //! if Krawczyk certifies a small box around its limit (ε-inflation), that box is a
 //! *uniqueness region*: its one root is recorded and every later box inside it is dropped
-//! (it holds that root or none). Boxes that
+//! (it holds that root or none). If instead the Jacobian at the limit is numerically singular
+//! (`|det| ≤ 1e-6 max|J|²`: solutions merging, e.g. the stretched arm with the wrist at
+//! `c5 c6 = 0` of the home pose q = 0), no box around it can be certified and, before, the
+//! boxes around it piled up to the cap (60 ms at q = 0); the limit is recorded as a root and
+//! the box of half-width [`SINGULAR_RADIUS`] around it becomes a *singular region*: later
+//! boxes inside it are dropped, and one that still reaches the minimal width within
+//! `SINGULAR_RADIUS_MAX / 2` of its root (a root of higher order, flat at rounding level
+//! farther out) grows it to twice that distance, up to [`SINGULAR_RADIUS_MAX`]. That is
+//! not a proof inside the regions ([`CompleteSolve::singular_regions`]; the answer is not
+//! certified and says why), and is one everywhere else (0.7–5 ms at the home-like poses of
+//! the test `singular_home_poses_are_decided_outside_small_regions`). Boxes that
 //! reach [`MIN_BOX_WIDTH`] undecided are clustered and polished by Newton, and whatever
 //! verifies is returned; [`CompleteSolve::certified`] is `false` then (near-double roots:
 //! two solutions merging at a tangency or at an arm/coupled singularity). The work is capped
@@ -294,6 +304,14 @@ pub struct CompleteSolve {
     /// roots of `H`) that were searched by the 2-D subdivision instead
     /// ([`crate::ik::articulated_poly::Window`]; their boxes are in [`CompleteSolve::boxes`]).
     pub polynomial_windows: usize,
+    /// Articulated subdivision: roots at which the reduced Jacobian is numerically singular
+    /// (solutions merging), each with a region of half-width [`SINGULAR_RADIUS`] in which
+    /// further roots are not excluded (then `certified` is false).
+    pub singular_regions: usize,
+    /// Boxes dropped because they lie in a singular region.
+    pub singular_boxes: usize,
+    /// Largest half-width of a singular region (radians in each chart coordinate; 0 if none).
+    pub singular_radius: f64,
 }
 
 impl CompleteSolve {
@@ -313,6 +331,9 @@ impl CompleteSolve {
             excluded_by_n: 0,
             polynomial_gave_up: None,
             polynomial_windows: 0,
+            singular_regions: 0,
+            singular_boxes: 0,
+            singular_radius: 0.0,
         }
     }
 
@@ -320,19 +341,34 @@ impl CompleteSolve {
     /// solution ([`CompleteSolve::certified`]), and why not.
     pub fn completeness(&self) -> Completeness {
         if self.certified {
-            Completeness::certified()
-        } else if self.capped {
-            Completeness::not_certified(format!(
+            return Completeness::certified();
+        }
+        let mut reasons = Vec::new();
+        if self.capped {
+            reasons.push(format!(
                 "the complete solver ({}) hit its cap of {MAX_BOXES} boxes: solutions in the \
                  undecided boxes may be missing",
                 self.reduction
-            ))
-        } else {
-            Completeness::not_certified(format!(
+            ));
+        } else if self.unresolved_boxes > 0 || self.singular_regions == 0 {
+            reasons.push(format!(
                 "the complete solver ({}) left {} minimal box(es) undecided (handed to \
                  Newton): a solution there may be missing",
                 self.reduction, self.unresolved_boxes
-            ))
+            ));
+        }
+        if self.singular_regions > 0 {
+            reasons.push(format!(
+                "the complete solver ({}) found {} root(s) of the reduced system at which its \
+                 Jacobian is singular (solutions merging: a singular configuration); other \
+                 solutions within {:.0e} rad of them in the reduced unknowns are not excluded, \
+                 everywhere else the search is a proof",
+                self.reduction, self.singular_regions, self.singular_radius
+            ));
+        }
+        Completeness {
+            certified: false,
+            reasons,
         }
     }
 
@@ -1715,6 +1751,12 @@ fn subdivide<C: Chart>(
     // A box inside one of them holds that root or none, so it is dropped: this prunes the
     // crowd of boxes that otherwise pile up around every root before it is isolated.
     let mut regions: Vec<Box2> = Vec::new();
+    // Singular regions: boxes of half-width [`SINGULAR_RADIUS`] around a root at which the
+    // Jacobian is numerically singular (solutions merging, e.g. the stretched arm of a home
+    // pose). Krawczyk can isolate no box around such a root, and without them the boxes
+    // around it pile up to the cap; a box inside one is dropped, which is not a proof there.
+    let mut singular: Vec<Box2> = Vec::new();
+    let mut singular_roots: Vec<Vector2<f64>> = Vec::new();
     let mut newton_tries = 0;
     let periodic = chart.periodic();
     let inside_region = |x: &Box2, regions: &[Box2]| {
@@ -1732,6 +1774,11 @@ fn subdivide<C: Chart>(
     };
     while let Some(x) = stack.pop() {
         if inside_region(&x, &regions) {
+            continue;
+        }
+        if inside_region(&x, &singular) {
+            stats.singular_boxes += 1;
+            certified = false;
             continue;
         }
         if *budget == 0 {
@@ -1792,13 +1839,46 @@ fn subdivide<C: Chart>(
                                     break;
                                 }
                             }
+                            if !inside_region(&probe, &regions)
+                                && !inside_region(&probe, &singular)
+                                && singular.len() < MAX_SINGULAR_REGIONS
+                                && is_singular_root(chart, root)
+                            {
+                                roots.push(root);
+                                singular.push(square(root, SINGULAR_RADIUS));
+                                singular_roots.push(root);
+                                stats.singular_regions += 1;
+                                stats.singular_radius = stats.singular_radius.max(SINGULAR_RADIUS);
+                            }
                         }
                     }
                     if inside_region(&x, &regions) {
                         continue;
                     }
+                    if inside_region(&x, &singular) {
+                        stats.singular_boxes += 1;
+                        certified = false;
+                        continue;
+                    }
                 }
                 if w0.max(w1) < MIN_BOX_WIDTH {
+                    // Undecided next to a singular root: the function is flat at rounding
+                    // level farther out than the region reached (a root of higher order);
+                    // the region grows to twice this box's distance, up to
+                    // [`SINGULAR_RADIUS_MAX`].
+                    let c = Vector2::new(x[0].mid(), x[1].mid());
+                    if let Some(k) = (0..singular.len()).find(|&k| {
+                        chart_distance(periodic, singular_roots[k], c) <= 0.5 * SINGULAR_RADIUS_MAX
+                    }) {
+                        let r = singular[k][0]
+                            .width()
+                            .max(2.0 * chart_distance(periodic, singular_roots[k], c));
+                        singular[k] = square(singular_roots[k], r.min(SINGULAR_RADIUS_MAX));
+                        stats.singular_radius = stats.singular_radius.max(r);
+                        stats.singular_boxes += 1;
+                        certified = false;
+                        continue;
+                    }
                     stats.unresolved_boxes += 1;
                     certified = false;
                     unresolved.push(Vector2::new(x[0].mid(), x[1].mid()));
@@ -1832,6 +1912,49 @@ fn subdivide<C: Chart>(
         roots.push(chart.newton(c).unwrap_or(c));
     }
     (roots, certified)
+}
+
+/// Initial half-width (radians, in each chart coordinate) of the singular region around a
+/// root at which the reduced Jacobian is numerically singular (module docs, *Articulated,
+/// subdivision*): roots within it are not excluded. Far above the error of Newton's limit
+/// at a double root (its steps halve the error there; it stops at a step below 1e-8).
+pub const SINGULAR_RADIUS: f64 = 1e-6;
+
+/// Largest half-width a singular region grows to (module docs): undecided minimal boxes
+/// farther from every singular root are reported as undecided.
+pub const SINGULAR_RADIUS_MAX: f64 = 1e-4;
+
+/// The box of half-width `r` around `c`.
+fn square(c: Vector2<f64>, r: f64) -> Box2 {
+    [Iv::new(c.x - r, c.x + r), Iv::new(c.y - r, c.y + r)]
+}
+
+/// Max-norm distance of two chart points, angles (`periodic`) taken modulo 2π.
+fn chart_distance(periodic: [bool; 2], a: Vector2<f64>, b: Vector2<f64>) -> f64 {
+    let d = |k: usize, x: f64| {
+        if periodic[k] {
+            crate::ik::types::wrap_angle(x).abs()
+        } else {
+            x.abs()
+        }
+    };
+    d(0, a.x - b.x).max(d(1, a.y - b.y))
+}
+
+/// At most this many singular regions per chart and label.
+const MAX_SINGULAR_REGIONS: usize = 8;
+
+/// A reduced Jacobian whose determinant is below this times the square of its largest
+/// entry counts as singular ([`is_singular_root`]).
+const SINGULAR_DET: f64 = 1e-6;
+
+/// Whether `x` (a Newton limit, residual below 1e-12) is a root at which the chart's
+/// Jacobian is numerically singular: `|det| ≤` [`SINGULAR_DET`] `· max|J|²`.
+fn is_singular_root<C: Chart>(chart: &C, x: Vector2<f64>) -> bool {
+    let (_, j) = chart.jacobian(x);
+    let scale = j.amax();
+    let det = j[(0, 0)] * j[(1, 1)] - j[(0, 1)] * j[(1, 0)];
+    scale.is_finite() && scale > 0.0 && det.abs() <= SINGULAR_DET * scale * scale
 }
 
 /// Boxes at most this wide (radians) that Krawczyk could not decide get a Newton run and an

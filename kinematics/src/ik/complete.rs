@@ -1825,9 +1825,16 @@ fn subdivide<C: Chart>(
                     if let Some(root) = chart.newton(centre) {
                         let probe = [Iv::point(root.x), Iv::point(root.y)];
                         if !inside_region(&probe, &regions) {
-                            for half in
-                                [0.5 * w0.max(w1), 0.05 * w0.max(w1), 1e-3 * w0.max(w1), 1e-7]
-                            {
+                            // The two smallest only matter next to a nearly singular (but
+                            // regular) root, which must not be mistaken for a singular one.
+                            for half in [
+                                0.5 * w0.max(w1),
+                                0.05 * w0.max(w1),
+                                1e-3 * w0.max(w1),
+                                1e-7,
+                                1e-9,
+                                1e-10,
+                            ] {
                                 let b = [
                                     Iv::new(root.x - half, root.x + half),
                                     Iv::new(root.y - half, root.y + half),

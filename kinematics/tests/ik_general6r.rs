@@ -770,3 +770,61 @@ fn from_model_maps_answers_to_the_controllers_joints() {
     .unwrap();
     assert!(General6r::from_model(cart.model()).is_err());
 }
+
+/// Home-like poses of the FANUC CRX-10iA are singular (`det J = 0` at the generating joints,
+/// checked): several of their solutions are multiple roots, where Newton converges only
+/// linearly. The driver's answer (one joint vector per solution modulo 2π, deduplicated at
+/// 1e-6) must hold each solution once: no two of its joint vectors within 1e-3 of each other
+/// modulo 2π (before the polish went on to the rounding floor, the zero pose gave 11, some
+/// of them copies of one solution 2e-6 apart, for 6 solutions), every one verified, the
+/// generating joints among them, and every solution a 2,000-start Levenberg–Marquardt
+/// search finds within 1e-4 of a returned one (its FK tolerance of 1e-10 leaves the joints
+/// of a double root about 1e-5 loose).
+#[test]
+fn fanuc_crx10ia_home_poses_give_each_solution_once() {
+    use kinematics::ik::limits::Representatives;
+    use kinematics::ik::solver::SolveOptions;
+    let robot = robots::FanucCrx10ia;
+    let (form, cinv) = form_of(&robot);
+    let deg = PI / 180.0;
+    let opts = SolveOptions {
+        representatives: Representatives::OnePerTurn,
+        ..SolveOptions::default()
+    };
+    for q in [
+        [0.0; 6],
+        [90.0 * deg, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 30.0 * deg, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 30.0 * deg, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 90.0 * deg, 0.0, 0.0],
+    ] {
+        assert!(robot.det(&q).unwrap().abs() < 1e-9, "{q:?} is not singular");
+        let t = robot.fk(&q).unwrap();
+        let (found, _) =
+            kinematics::ik::solver::solve_all_with_completeness(&robot, &t, &opts).unwrap();
+        let back: Vec<[f64; 6]> = found
+            .iter()
+            .map(|s| s.joints.clone().try_into().unwrap())
+            .collect();
+        for (i, a) in back.iter().enumerate() {
+            let e = max_diff(&robot.fk(a).unwrap(), &t);
+            assert!(e < 1e-10, "{q:?}: solution misses by {e:e}");
+            for b in &back[i + 1..] {
+                assert!(
+                    distance(a, b) > 1e-3,
+                    "{q:?}: near-copies {a:?} and {b:?} ({:e} apart)",
+                    distance(a, b)
+                );
+            }
+        }
+        assert!(contains(&back, &q, 1e-7), "{q:?}: generating joints lost");
+        let (r, p) = split(&t);
+        for u in lm_all(&form, &r, &p, 2000, 5) {
+            let s = joints(&cinv, &u);
+            assert!(
+                contains(&back, &s, 1e-4),
+                "{q:?}: LM found {s:?}, not returned"
+            );
+        }
+    }
+}

@@ -5,7 +5,9 @@
 //! and the prepared one), the nearest solution to the zero seed (free and prepared), and a
 //! minimal bisector fixed-point iteration written here as the reference (8 runs, trig arm
 //! solve, no completeness proof, no FK check), and branch following from the zero seed
-//! (`PreparedSolver::on_seed_branch`: one run when the seed's branch is certified).
+//! (`PreparedSolver::on_seed_branch`: one run when the seed's branch is certified). The
+//! group `duj_ik_home_poses` times every solution at four singular home-like poses, one
+//! pose per function.
 //!
 //! One criterion iteration solves all 1,024 poses: divide by 1,024 for the mean per pose
 //! (criterion's throughput line gives poses/s). Before the criterion groups, a per-pose
@@ -422,6 +424,32 @@ fn bench(c: &mut Criterion) {
         });
         group.finish();
     }
+    home_poses(c);
+}
+
+/// Every solution at home-like poses (generated robot, prepared solver): the stretched arm
+/// with the wrist at `c5 c6 = 0` (q = 0, q2 = 30°, q2 = 90°) and the flipped wrist q5 = 90°,
+/// singular configurations whose solutions are multiple roots (the complete solver's
+/// singular regions, `kinematics::ik::complete`).
+fn home_poses(c: &mut Criterion) {
+    let robot = &robots::ArticulatedDuj;
+    let prepared = PreparedSolver::new(robot).unwrap();
+    let deg = PI / 180.0;
+    let cases = [
+        ("q_zero", [0.0; 6]),
+        ("q2_30deg", [0.0, 30.0 * deg, 0.0, 0.0, 0.0, 0.0]),
+        ("q2_90deg", [0.0, 90.0 * deg, 0.0, 0.0, 0.0, 0.0]),
+        ("q5_90deg", [0.0, 0.0, 0.0, 0.0, 90.0 * deg, 0.0]),
+    ];
+    let mut group = c.benchmark_group("duj_ik_home_poses/generated");
+    group.sample_size(10);
+    for (name, q) in cases {
+        let t = robot.fk_unchecked(&q);
+        group.bench_function(format!("solve_all_prepared/{name}"), |b| {
+            b.iter(|| black_box(prepared.solve_all(black_box(&t)).ok()))
+        });
+    }
+    group.finish();
 }
 
 criterion_group!(benches, bench);

@@ -676,12 +676,13 @@ impl General6r {
                 break;
             }
             // At the rounding level the error stops falling: further steps only cost time.
-            // Not before: at a singular solution (a double root, e.g. a home pose) Newton
-            // converges linearly, the residual falling about 4× per step, and stopping at a
-            // residual of 1e-12 would leave the joints about 1e-6 off (starts from different
-            // roots then give near-copies of one solution that no deduplication merges);
-            // going on to the rounding floor brings them to about 1e-8.
-            if err < 1e-12 * (1.0 + self.scale) && err > 0.7 * previous {
+            // But at a singular solution (a multiple root, e.g. at a home pose) Newton
+            // converges linearly, the residual falling by a steady factor of about 0.25 (double
+            // root) to 0.37 per step, and stopping at a residual of 1e-12 would leave the
+            // joints about 1e-6 off (starts from different roots then give near-copies of one
+            // solution that no deduplication merges): such steps go on to the rounding floor,
+            // which brings the joints to about 1e-8. At the floor the ratio is about 1.
+            if err < 1e-12 * (1.0 + self.scale) && err > 0.4 * previous {
                 break;
             }
             previous = err;

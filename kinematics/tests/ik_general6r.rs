@@ -779,7 +779,8 @@ fn from_model_maps_answers_to_the_controllers_joints() {
 /// of them copies of one solution 2e-6 apart, for 6 solutions), every one verified, the
 /// generating joints among them, and every solution a 2,000-start Levenberg–Marquardt
 /// search finds within 1e-4 of a returned one (its FK tolerance of 1e-10 leaves the joints
-/// of a double root about 1e-5 loose).
+/// of a double root about 1e-5 loose). An answer not certified must say that solutions are
+/// at a singular configuration (q = 0: two of its six).
 #[test]
 fn fanuc_crx10ia_home_poses_give_each_solution_once() {
     use kinematics::ik::limits::Representatives;
@@ -800,8 +801,18 @@ fn fanuc_crx10ia_home_poses_give_each_solution_once() {
     ] {
         assert!(robot.det(&q).unwrap().abs() < 1e-9, "{q:?} is not singular");
         let t = robot.fk(&q).unwrap();
-        let (found, _) =
+        let (found, complete) =
             kinematics::ik::solver::solve_all_with_completeness(&robot, &t, &opts).unwrap();
+        // Where the perturbed chains disagree, the answer says that solutions merge there.
+        assert!(
+            complete.certified
+                || complete
+                    .reasons
+                    .iter()
+                    .any(|r| r.contains("at a singular configuration")),
+            "{q:?}: {:?}",
+            complete.reasons
+        );
         let back: Vec<[f64; 6]> = found
             .iter()
             .map(|s| s.joints.clone().try_into().unwrap())

@@ -179,7 +179,19 @@ pub enum Uncertainty {
         /// Second-smallest over largest singular value.
         ratio: f64,
     },
+    /// This many of the (uncertified) answer's solutions are singular configurations (the
+    /// Jacobian's smallest singular value at most [`SINGULAR_SOLUTION`] of its largest, in
+    /// the length-scaled chain): multiple roots, which split differently under the
+    /// perturbations, so that their count is not certified.
+    SingularSolutions {
+        /// Solutions at a singular configuration.
+        count: usize,
+    },
 }
+
+/// Relative smallest singular value of the Jacobian at which a solution counts as a singular
+/// configuration ([`Uncertainty::SingularSolutions`]).
+pub const SINGULAR_SOLUTION: f64 = 1e-8;
 
 impl fmt::Display for Uncertainty {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
@@ -201,6 +213,11 @@ impl fmt::Display for Uncertainty {
             Uncertainty::PerturbationsDisagree { first, second } => write!(
                 f,
                 "the two perturbed chains disagree ({first} and {second} solutions)"
+            ),
+            Uncertainty::SingularSolutions { count } => write!(
+                f,
+                "{count} solution(s) at a singular configuration (det J = 0: solutions merging, \
+                 which the perturbed chains split differently)"
             ),
             Uncertainty::SharedEliminationAngle { ratio } => write!(
                 f,
@@ -522,6 +539,24 @@ impl General6r {
         }
         let mut all = all.expect("the perturbed variants were solved");
         all.certified = false;
+        // Say so where solutions merge: at a singular configuration a multiple root splits
+        // differently under each perturbation, which is why the variants disagree there.
+        let mut singular: Vec<&[f64; 6]> = Vec::new();
+        for u in &all.solutions {
+            let (_, _, j) = fk_jacobian(&self.original, u);
+            let sv = j.singular_values();
+            // Counted once per solution of the driver (distinct beyond 1e-6).
+            if sv.min() <= SINGULAR_SOLUTION * sv.max()
+                && singular.iter().all(|s| distance(s, u) > 1e-6)
+            {
+                singular.push(u);
+            }
+        }
+        let singular = singular.len();
+        if singular > 0 {
+            all.reasons
+                .push(Uncertainty::SingularSolutions { count: singular });
+        }
         all
     }
 

@@ -128,8 +128,8 @@
 //! `SINGULAR_RADIUS_MAX / 2` of its root (a root of higher order, flat at rounding level
 //! farther out) grows it to twice that distance, up to [`SINGULAR_RADIUS_MAX`]. That is
 //! not a proof inside the regions ([`CompleteSolve::singular_regions`]; the answer is not
-//! certified and says why), and is one everywhere else (0.7–5 ms at the home-like poses of
-//! the test `singular_home_poses_are_decided_outside_small_regions`). Boxes that
+//! certified and says why), and is one everywhere else (0.9–5.6 ms at the home-like poses of
+//! the test `singular_home_poses_are_decided_outside_small_regions`, BENCHMARKS.md). Boxes that
 //! reach [`MIN_BOX_WIDTH`] undecided are clustered and polished by Newton, and whatever
 //! verifies is returned; [`CompleteSolve::certified`] is `false` then (near-double roots:
 //! two solutions merging at a tangency or at an arm/coupled singularity). The work is capped
@@ -1877,10 +1877,10 @@ fn subdivide<C: Chart>(
                     if let Some(k) = (0..singular.len()).find(|&k| {
                         chart_distance(periodic, singular_roots[k], c) <= 0.5 * SINGULAR_RADIUS_MAX
                     }) {
-                        let r = singular[k][0]
-                            .width()
-                            .max(2.0 * chart_distance(periodic, singular_roots[k], c));
-                        singular[k] = square(singular_roots[k], r.min(SINGULAR_RADIUS_MAX));
+                        let r = (0.5 * singular[k][0].width())
+                            .max(2.0 * chart_distance(periodic, singular_roots[k], c))
+                            .min(SINGULAR_RADIUS_MAX);
+                        singular[k] = square(singular_roots[k], r);
                         stats.singular_radius = stats.singular_radius.max(r);
                         stats.singular_boxes += 1;
                         certified = false;

@@ -84,3 +84,83 @@ fn numeric_answers_are_not_certified() {
     let reason = v["complete"]["reasons"][0].as_str().unwrap();
     assert!(reason.contains("many-start numeric search"), "{reason}");
 }
+
+/// The pose `kin fk` prints for `joints`, as the 16 numbers `--pose` takes.
+fn pose_of(robot: &str, joints: &str) -> String {
+    let v = json(&["fk", "--robot", robot, "--joints", joints, "--json"]);
+    v["pose"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|row| row.as_array().unwrap().iter().map(|x| x.to_string()))
+        .collect::<Vec<_>>()
+        .join(",")
+}
+
+/// Home poses (every joint at 0) are singular configurations on these robots; the command
+/// line must return the home configuration itself, each solution once, and say why the set
+/// is not certified (solutions merging), not hit a box cap or list near-copies.
+#[test]
+fn home_poses_say_that_solutions_merge_there() {
+    let wrapped = |x: f64| {
+        (x + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+    };
+    for robot in ["articulated-duj", "fanuc-crx10ia"] {
+        let pose = pose_of(robot, "0,0,0,0,0,0");
+        let v = json(&[
+            "ik",
+            "--robot",
+            robot,
+            "--pose",
+            &pose,
+            "--all",
+            "--one-per-turn",
+            "--json",
+        ]);
+        let joints: Vec<Vec<f64>> = v["solutions"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|s| {
+                s["joints"]
+                    .as_array()
+                    .unwrap()
+                    .iter()
+                    .map(|x| x.as_f64().unwrap())
+                    .collect()
+            })
+            .collect();
+        assert!(
+            joints
+                .iter()
+                .any(|q| q.iter().all(|x| wrapped(*x).abs() < 1e-6)),
+            "{robot}: the home configuration is missing: {joints:?}"
+        );
+        for (i, a) in joints.iter().enumerate() {
+            for b in &joints[i + 1..] {
+                let d = a
+                    .iter()
+                    .zip(b)
+                    .map(|(x, y)| wrapped(x - y).abs())
+                    .fold(0.0, f64::max);
+                assert!(d > 1e-3, "{robot}: near-copies {a:?} and {b:?}");
+            }
+        }
+        let complete = &v["complete"];
+        assert_eq!(complete["certified"], false, "{robot}: {complete}");
+        let reasons: Vec<&str> = complete["reasons"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|r| r.as_str().unwrap())
+            .collect();
+        assert!(
+            reasons.iter().any(|r| r.contains("singular")),
+            "{robot}: {reasons:?}"
+        );
+        assert!(
+            !reasons.iter().any(|r| r.contains("cap")),
+            "{robot}: {reasons:?}"
+        );
+    }
+}

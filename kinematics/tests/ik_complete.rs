@@ -813,3 +813,52 @@ fn singular_home_poses_are_decided_outside_small_regions() {
         }
     }
 }
+
+/// Poses within 1e-9 and 1e-11 rad of the home-like singular poses (the arm stretched with
+/// the offset along it): every answer of the driver holds the generating configuration, and
+/// a certified one every solution an independent 300-start Levenberg–Marquardt search finds.
+/// Before the reach range of the a-priori ψ bounds and of the fast-path certificate was
+/// widened beyond rounding, `D₀ − L` exceeding `L2 + L3` by a rounding error left no box at
+/// nine of these poses, and the answer was "certified" with no solution.
+#[test]
+fn poses_next_to_home_poses_keep_their_solutions() {
+    use kinematics::ik::solver::{self, SolveOptions};
+    let robot = robot("articulated-duj");
+    let deg = PI / 180.0;
+    let homes = [
+        [0.0; 6],
+        [0.0, 30.0 * deg, 0.0, 0.0, 0.0, 0.0],
+        [0.0, 90.0 * deg, 0.0, 0.0, 0.0, 0.0],
+    ];
+    let mut rng = SplitMix64::new(23);
+    for delta in [1e-9, 1e-11] {
+        for home in homes {
+            for _ in 0..3 {
+                let q: Vec<f64> = home
+                    .iter()
+                    .map(|x| x + delta * (2.0 * rng.next_f64() - 1.0))
+                    .collect();
+                let target = robot.fk(&q).unwrap();
+                let (found, complete) =
+                    solver::solve_all_with_completeness(&robot, &target, &SolveOptions::default())
+                        .unwrap_or_else(|e| panic!("{q:?}: {e}"));
+                assert!(
+                    contains(&robot, &found, &q, 1e-4),
+                    "{q:?}: generating configuration missing ({complete:?})"
+                );
+                if complete.certified {
+                    for s in
+                        numeric::many_start(&robot, &target, 300, 3, &NumericOptions::default())
+                    {
+                        assert_ne!(
+                            same_solution(&robot, &found, &s.joints, &target),
+                            Match::None,
+                            "{q:?}: certified, but LM found {:?}",
+                            s.joints
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

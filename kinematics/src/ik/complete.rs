@@ -358,11 +358,16 @@ impl CompleteSolve {
             ));
         }
         if self.singular_regions > 0 {
+            let elsewhere = if self.capped || self.unresolved_boxes > 0 {
+                ""
+            } else {
+                ", everywhere else the search is a proof"
+            };
             reasons.push(format!(
                 "the complete solver ({}) found {} root(s) of the reduced system at which its \
                  Jacobian is singular (solutions merging: a singular configuration); other \
-                 solutions within {:.0e} rad of them in the reduced unknowns are not excluded, \
-                 everywhere else the search is a proof",
+                 solutions within {:.0e} rad of them in the reduced unknowns are not \
+                 excluded{elsewhere}",
                 self.reduction, self.singular_regions, self.singular_radius
             ));
         }
@@ -1921,6 +1926,10 @@ fn subdivide<C: Chart>(
     (roots, certified)
 }
 
+/// Relative widening of the a-priori range `[D₀ − L, D₀ + L]` of a solution's distance from
+/// the shoulder ([`psi_domain`], the fast-path certificate): far above the rounding of `D₀`.
+const REACH_MARGIN: f64 = 1e-9;
+
 /// Initial half-width (radians, in each chart coordinate) of the singular region around a
 /// root at which the reduced Jacobian is numerically singular (module docs, *Articulated,
 /// subdivision*): roots within it are not excluded. Far above the error of Newton's limit
@@ -2178,7 +2187,11 @@ fn psi_domain(
         return None;
     }
     let (inner, outer) = ((l2 - l3).abs(), l2 + l3);
-    let (d_lo, d_hi) = ((d0 - l).max(inner), (d0 + l).min(outer));
+    // Widened by far more than the rounding of `d0`: at a stretched (or folded) elbow with the
+    // offset along the arm (home poses) `d0 − L` equals `L2 + L3` exactly, and a rounding
+    // excess emptied the range, leaving no box and a "certified" answer without the solution.
+    let margin = REACH_MARGIN * (d0 + l);
+    let (d_lo, d_hi) = ((d0 - l - margin).max(inner), (d0 + l + margin).min(outer));
     let mut out: Vec<Iv> = Vec::with_capacity(2);
     if d_lo > d_hi {
         return Some(out);
@@ -2948,7 +2961,10 @@ fn articulated_statuses(
     for (si, shoulder) in [1.0, -1.0].into_iter().enumerate() {
         let k3 = shoulder * rho - l1;
         let d0 = k3.hypot(p.z);
-        let (d_lo, d_hi) = (d0 - l, d0 + l);
+        // Widened as in [`psi_domain`]: a branch whose reach the ball touches within rounding
+        // (a stretched elbow at a home pose) is not unreachable.
+        let margin = REACH_MARGIN * (d0 + l);
+        let (d_lo, d_hi) = (d0 - l - margin, d0 + l + margin);
         let (inner, outer) = ((l2 - l3).abs(), l2 + l3);
         if d_lo > outer || d_hi < inner {
             out[2 * si] = BranchStatus::Unreachable;

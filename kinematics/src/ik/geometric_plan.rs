@@ -29,9 +29,11 @@ use crate::schema::plan::GeometricPlan;
 /// A candidate is a solution when its FK matches the target to this, metres and radians.
 pub const ACCEPT_TOLERANCE: f64 = 1e-10;
 
-/// Newton steps given to a candidate that misses [`ACCEPT_TOLERANCE`] (a table whose axes meet
-/// or run parallel only to within the classification's tolerance).
-pub const POLISH_STEPS: usize = 3;
+/// Most Newton steps given to a candidate that misses [`ACCEPT_TOLERANCE`] (a table whose
+/// axes meet or run parallel only to within the classification's tolerance, or a tangent
+/// candidate next to a singular configuration, where the damped steps converge only
+/// linearly, after wandering for a dozen steps).
+pub const POLISH_STEPS: usize = 30;
 
 /// Joint vectors the plan's solver found for `pose`, each verified by `fk` (row-major 3×4
 /// `[R | p]`, as the generated `fk_array`), plus the continua met: [`solve_joints_for`] with
@@ -231,8 +233,30 @@ fn polish(
         if closes(&t, target) {
             return Some(q);
         }
+        // Near a singular configuration the steps wander before they converge (the error
+        // rising tenfold and falling again for a dozen steps): only a non-finite error stops
+        // the polish early.
+        if !pose_error(&t, target).is_finite() {
+            return None;
+        }
     }
     None
+}
+
+/// The largest of the position error (metres) and the entries of `R − R_target` of the
+/// row-major `[R | p]`: the measure [`closes`] compares with its tolerance.
+fn pose_error(t: &[f64; 12], target: &ValidPose) -> f64 {
+    let (tr, tp) = (target.rotation_rows(), target.translation_array());
+    let mut dp = 0.0;
+    let mut dr = 0.0f64;
+    for i in 0..3 {
+        let e = t[4 * i + 3] - tp[i];
+        dp += e * e;
+        for j in 0..3 {
+            dr = dr.max((t[4 * i + j] - tr[i][j]).abs());
+        }
+    }
+    dp.sqrt().max(dr)
 }
 
 /// Whether `a` and `b` are one solution: every joint within
@@ -285,7 +309,11 @@ fn newton_step(q: &mut [f64; 6], t: &[f64; 12], target: &ValidPose, jac: &[f64; 
             .max_by(|&x, &y| a[x][col].abs().total_cmp(&a[y][col].abs()))
             .unwrap_or(col);
         if a[pivot][col].abs() < 1e-12 {
-            return false;
+            // A singular Jacobian (a tangent candidate at a stretched or folded arm, e.g.
+            // next to a UR's home pose): a damped least-squares step instead, which still
+            // converges where solutions merge; giving up here answered "unreachable" for
+            // poses 1e-9 from the home pose.
+            return damped_step(q, &rhs, jac);
         }
         a.swap(col, pivot);
         let pivot_row = a[col];
@@ -300,6 +328,56 @@ fn newton_step(q: &mut [f64; 6], t: &[f64; 12], target: &ValidPose, jac: &[f64; 
     for r in (0..6).rev() {
         let tail: f64 = (r + 1..6).map(|c| a[r][c] * dq[c]).sum();
         dq[r] = (a[r][6] - tail) / a[r][r];
+    }
+    for (x, d) in q.iter_mut().zip(dq) {
+        *x += d;
+    }
+    true
+}
+
+/// One damped least-squares step `(JᵀJ + μ I) dq = Jᵀ rhs` (`μ` = 1e-12 of `JᵀJ`'s largest
+/// diagonal entry: far below any regular direction's curvature, enough to make the system
+/// positive definite), for [`newton_step`] at a singular Jacobian. `false` if even that
+/// system is singular (a zero or non-finite Jacobian).
+#[cold]
+#[inline(never)]
+fn damped_step(q: &mut [f64; 6], rhs: &[f64; 6], jac: &[f64; 36]) -> bool {
+    // jac is column-major: J[r][c] = jac[c * 6 + r].
+    let j = |r: usize, c: usize| jac[c * 6 + r];
+    let mut a = [[0.0; 7]; 6];
+    for (i, row) in a.iter_mut().enumerate() {
+        for (k, x) in row.iter_mut().take(6).enumerate() {
+            *x = (0..6).map(|r| j(r, i) * j(r, k)).sum();
+        }
+        row[6] = (0..6).map(|r| j(r, i) * rhs[r]).sum();
+    }
+    let scale = (0..6).map(|i| a[i][i]).fold(0.0, f64::max);
+    if !(scale.is_finite() && scale > 0.0) {
+        return false;
+    }
+    for (i, row) in a.iter_mut().enumerate() {
+        row[i] += 1e-12 * scale;
+    }
+    // Symmetric positive definite: elimination without pivoting is stable.
+    for col in 0..6 {
+        let pivot_row = a[col];
+        if !(pivot_row[col] > 0.0) {
+            return false;
+        }
+        for row in a.iter_mut().skip(col + 1) {
+            let f = row[col] / pivot_row[col];
+            for (x, p) in row.iter_mut().zip(pivot_row).skip(col) {
+                *x -= f * p;
+            }
+        }
+    }
+    let mut dq = [0.0; 6];
+    for r in (0..6).rev() {
+        let tail: f64 = (r + 1..6).map(|c| a[r][c] * dq[c]).sum();
+        dq[r] = (a[r][6] - tail) / a[r][r];
+    }
+    if !dq.iter().all(|d| d.is_finite()) {
+        return false;
     }
     for (x, d) in q.iter_mut().zip(dq) {
         *x += d;

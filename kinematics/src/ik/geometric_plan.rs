@@ -361,7 +361,7 @@ fn damped_step(q: &mut [f64; 6], rhs: &[f64; 6], jac: &[f64; 36]) -> bool {
     // Symmetric positive definite: elimination without pivoting is stable.
     for col in 0..6 {
         let pivot_row = a[col];
-        if !(pivot_row[col] > 0.0) {
+        if pivot_row[col].is_nan() || pivot_row[col] <= 0.0 {
             return false;
         }
         for row in a.iter_mut().skip(col + 1) {

@@ -11,7 +11,6 @@
 
 use std::f64::consts::{FRAC_PI_2, PI, TAU};
 
-use kinematics::Kinematics;
 use kinematics::ik::IkError;
 use kinematics::ik::limits::Representatives;
 use kinematics::ik::solver::{self, SolveOptions};

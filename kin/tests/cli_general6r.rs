@@ -5,7 +5,7 @@
 
 mod common;
 
-use common::json;
+use common::{json, solutions, wrapped_distance};
 
 const POSE: [&str; 4] = ["--xyz", "0.5,0.2,0.4", "--rpy", "0.3,2.0,0.1"];
 
@@ -102,9 +102,6 @@ fn pose_of(robot: &str, joints: &str) -> String {
 /// is not certified (solutions merging), not hit a box cap or list near-copies.
 #[test]
 fn home_poses_say_that_solutions_merge_there() {
-    let wrapped = |x: f64| {
-        (x + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
-    };
     for robot in ["articulated-duj", "fanuc-crx10ia"] {
         let pose = pose_of(robot, "0,0,0,0,0,0");
         let v = json(&[
@@ -117,33 +114,17 @@ fn home_poses_say_that_solutions_merge_there() {
             "--one-per-turn",
             "--json",
         ]);
-        let joints: Vec<Vec<f64>> = v["solutions"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|s| {
-                s["joints"]
-                    .as_array()
-                    .unwrap()
-                    .iter()
-                    .map(|x| x.as_f64().unwrap())
-                    .collect()
-            })
-            .collect();
+        let joints = solutions(&v);
         assert!(
-            joints
-                .iter()
-                .any(|q| q.iter().all(|x| wrapped(*x).abs() < 1e-6)),
+            joints.iter().any(|q| wrapped_distance(q, &[0.0; 6]) < 1e-6),
             "{robot}: the home configuration is missing: {joints:?}"
         );
         for (i, a) in joints.iter().enumerate() {
             for b in &joints[i + 1..] {
-                let d = a
-                    .iter()
-                    .zip(b)
-                    .map(|(x, y)| wrapped(x - y).abs())
-                    .fold(0.0, f64::max);
-                assert!(d > 1e-3, "{robot}: near-copies {a:?} and {b:?}");
+                assert!(
+                    wrapped_distance(a, b) > 1e-3,
+                    "{robot}: near-copies {a:?} and {b:?}"
+                );
             }
         }
         let complete = &v["complete"];

@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{failure, json, kin};
+use common::{failure, json, kin, solutions, wrapped_distance};
 use serde_json::Value;
 
 fn urdf(stem: &str) -> String {
@@ -139,33 +139,6 @@ fn fk_on_the_urdf_equals_fk_on_the_table() {
             assert!(d <= 1e-12, "{stem} at {}: {d:e}", joints_text(&qs[k]));
         }
     }
-}
-
-fn solutions(v: &Value) -> Vec<Vec<f64>> {
-    v["solutions"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|s| {
-            s["joints"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(|x| x.as_f64().unwrap())
-                .collect()
-        })
-        .collect()
-}
-
-fn wrapped_distance(x: &[f64], y: &[f64]) -> f64 {
-    use std::f64::consts::TAU;
-    x.iter()
-        .zip(y)
-        .map(|(u, v)| {
-            let d = (u - v).rem_euclid(TAU);
-            d.min(TAU - d)
-        })
-        .fold(0.0, f64::max)
 }
 
 /// `kin ik --robot X.urdf --all` returns the table's complete sets (mapped through the joint

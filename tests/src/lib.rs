@@ -5,6 +5,19 @@ use kinematics::model::{JointKind, RobotModel};
 use rand::rngs::StdRng;
 use rand::{Rng, SeedableRng};
 
+/// Largest joint difference of `a` and `b`, each taken modulo 2π (so `π` and `−π` are the
+/// same angle): the tests' distance between two joint vectors of revolute joints.
+pub fn wrapped_distance(a: &[f64], b: &[f64]) -> f64 {
+    use std::f64::consts::TAU;
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| {
+            let d = (x - y).rem_euclid(TAU);
+            d.min(TAU - d)
+        })
+        .fold(0.0, f64::max)
+}
+
 /// A seeded RNG (tests are deterministic).
 pub fn rng(seed: u64) -> StdRng {
     StdRng::seed_from_u64(seed)

@@ -12,12 +12,13 @@
 //! (`cargo test --release -p kinematics-tests --test degenerate_general -- --ignored
 //! --nocapture`).
 
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use kinematics::Kinematics;
 use kinematics::ik::IkError;
 use kinematics::ik::limits::Representatives;
 use kinematics::ik::solver::{self, SolveOptions, Strategy};
+use kinematics_tests::wrapped_distance;
 use rand::Rng;
 
 /// The robots, each with its most isolated solutions.
@@ -41,16 +42,6 @@ fn draw(dof: usize, rng: &mut rand::rngs::StdRng) -> Vec<f64> {
         }
     }
     q
-}
-
-fn wrapped(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| {
-            let d = (x - y).rem_euclid(TAU);
-            d.min(TAU - d)
-        })
-        .fold(0.0, f64::max)
 }
 
 fn singular(robot: &dyn Kinematics, q: &[f64]) -> bool {
@@ -105,7 +96,7 @@ fn run(poses: usize) {
             }
             if singular(robot, &q) {
                 singular_poses += 1;
-            } else if !sols.iter().any(|s| wrapped(&s.joints, &q) < 1e-6) {
+            } else if !sols.iter().any(|s| wrapped_distance(&s.joints, &q) < 1e-6) {
                 missed += 1;
                 eprintln!("{}: generating q = {q:?} not returned", builtin.name);
             }

@@ -8,7 +8,8 @@
 //! independent reference, a many-start damped-Newton search written here (not the library's
 //! numeric solver), finds nothing the closed form misses.
 
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use kinematics_tests::wrapped_distance;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use kinematics::Kinematics;
 use kinematics::ik::limits::Representatives;
@@ -62,16 +63,6 @@ fn draw(rng: &mut StdRng) -> [f64; 6] {
         }
     }
     q
-}
-
-fn wrapped_distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| {
-            let d = (x - y).rem_euclid(TAU);
-            d.min(TAU - d)
-        })
-        .fold(0.0, f64::max)
 }
 
 fn contains(sols: &[Solution], q: &[f64], tol: f64) -> bool {

@@ -9,23 +9,14 @@
 //! tangent candidates met a singular Jacobian in the polish), and the articulated DUJ arm
 //! 1e-9 rad from its stretched q2 = 30° pose "certified: no real solution".
 
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use kinematics::ik::IkError;
 use kinematics::ik::limits::Representatives;
 use kinematics::ik::solver::{self, SolveOptions};
 use kinematics::model::JointKind;
+use kinematics_tests::wrapped_distance;
 use rand::Rng;
-
-fn wrapped(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| {
-            let d = (x - y).rem_euclid(TAU);
-            d.min(TAU - d)
-        })
-        .fold(0.0, f64::max)
-}
 
 #[test]
 fn home_like_poses_and_their_neighbours_keep_their_solutions() {
@@ -83,7 +74,7 @@ fn home_like_poses_and_their_neighbours_keep_their_solutions() {
                         && sols.iter().all(|s| s.continuum.is_none());
                     if complete.certified && regular {
                         assert!(
-                            sols.iter().any(|s| wrapped(&s.joints, &q) < 1e-4),
+                            sols.iter().any(|s| wrapped_distance(&s.joints, &q) < 1e-4),
                             "{}: q = {q:?}: certified without the generating configuration",
                             builtin.name
                         );

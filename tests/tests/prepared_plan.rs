@@ -4,7 +4,8 @@
 //! that form reproduces the DH table (a table structured only to within the classification's
 //! tolerance is checked with the DH FK instead).
 
-use std::f64::consts::{FRAC_PI_2, PI, TAU};
+use kinematics_tests::wrapped_distance;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use kinematics::ik::geometric_plan::PreparedPlan;
 use kinematics::ik::limits::Representatives;
@@ -31,16 +32,6 @@ fn draw(rng: &mut StdRng) -> [f64; 6] {
         q[rng.random_range(0..6)] = special[rng.random_range(0..4)];
     }
     q
-}
-
-fn wrapped_distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| {
-            let d = (x - y).rem_euclid(TAU);
-            d.min(TAU - d)
-        })
-        .fold(0.0, f64::max)
 }
 
 /// Every answer closes the robot's DH FK to 1e-10 (largest entry of `T − T_target`).

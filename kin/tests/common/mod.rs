@@ -33,3 +33,32 @@ pub fn failure(args: &[&str]) -> String {
     assert!(err.starts_with("error: "), "stderr: {err}");
     err
 }
+
+/// The `"joints"` of every entry of a `kin ik --json` answer's `"solutions"`.
+pub fn solutions(v: &Value) -> Vec<Vec<f64>> {
+    v["solutions"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            s["joints"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(|x| x.as_f64().unwrap())
+                .collect()
+        })
+        .collect()
+}
+
+/// Largest joint difference of `x` and `y`, each modulo 2π.
+pub fn wrapped_distance(x: &[f64], y: &[f64]) -> f64 {
+    use std::f64::consts::TAU;
+    x.iter()
+        .zip(y)
+        .map(|(u, v)| {
+            let d = (u - v).rem_euclid(TAU);
+            d.min(TAU - d)
+        })
+        .fold(0.0, f64::max)
+}

@@ -324,15 +324,22 @@ fn newton_step(q: &mut [f64; 6], t: &[f64; 12], target: &ValidPose, jac: &[f64; 
             }
         }
     }
+    let dq = back_substitute(&a);
+    for (x, d) in q.iter_mut().zip(dq) {
+        *x += d;
+    }
+    true
+}
+
+/// The solution of the upper-triangular system left in `a` (six columns and the right-hand
+/// side) by the eliminations of [`newton_step`] and [`damped_step`].
+fn back_substitute(a: &[[f64; 7]; 6]) -> [f64; 6] {
     let mut dq = [0.0; 6];
     for r in (0..6).rev() {
         let tail: f64 = (r + 1..6).map(|c| a[r][c] * dq[c]).sum();
         dq[r] = (a[r][6] - tail) / a[r][r];
     }
-    for (x, d) in q.iter_mut().zip(dq) {
-        *x += d;
-    }
-    true
+    dq
 }
 
 /// One damped least-squares step `(JᵀJ + μ I) dq = Jᵀ rhs` (`μ` = 1e-12 of `JᵀJ`'s largest
@@ -371,11 +378,7 @@ fn damped_step(q: &mut [f64; 6], rhs: &[f64; 6], jac: &[f64; 36]) -> bool {
             }
         }
     }
-    let mut dq = [0.0; 6];
-    for r in (0..6).rev() {
-        let tail: f64 = (r + 1..6).map(|c| a[r][c] * dq[c]).sum();
-        dq[r] = (a[r][6] - tail) / a[r][r];
-    }
+    let dq = back_substitute(&a);
     if !dq.iter().all(|d| d.is_finite()) {
         return false;
     }

@@ -234,29 +234,13 @@ fn polish(
             return Some(q);
         }
         // Near a singular configuration the steps wander before they converge (the error
-        // rising tenfold and falling again for a dozen steps): only a non-finite error stops
+        // rising tenfold and falling again for a dozen steps): only a non-finite pose stops
         // the polish early.
-        if !pose_error(&t, target).is_finite() {
+        if !t.iter().all(|v| v.is_finite()) {
             return None;
         }
     }
     None
-}
-
-/// The largest of the position error (metres) and the entries of `R − R_target` of the
-/// row-major `[R | p]`: the measure [`closes`] compares with its tolerance.
-fn pose_error(t: &[f64; 12], target: &ValidPose) -> f64 {
-    let (tr, tp) = (target.rotation_rows(), target.translation_array());
-    let mut dp = 0.0;
-    let mut dr = 0.0f64;
-    for i in 0..3 {
-        let e = t[4 * i + 3] - tp[i];
-        dp += e * e;
-        for j in 0..3 {
-            dr = dr.max((t[4 * i + j] - tr[i][j]).abs());
-        }
-    }
-    dp.sqrt().max(dr)
 }
 
 /// Whether `a` and `b` are one solution: every joint within

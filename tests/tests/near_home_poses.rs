@@ -6,8 +6,9 @@
 //! 1e-6`, no continuum flagged). These are the poses a user tries first and the ones where
 //! solutions merge: before this test, the UR and Techman arms 1e-9 to 1e-7 rad from their
 //! zero pose were answered "unreachable … complete for this structure" (their closed form's
-//! tangent candidates met a singular Jacobian in the polish), and the articulated DUJ arm
-//! 1e-9 rad from its stretched q2 = 30° pose "certified: no real solution".
+//! tangent candidates met a singular Jacobian in the polish); the articulated DUJ arm's
+//! stretched poses have their own neighbourhood test
+//! (`kinematics/tests/ik_complete.rs`, `poses_next_to_home_poses_keep_their_solutions`).
 
 use std::f64::consts::{FRAC_PI_2, PI};
 

@@ -862,3 +862,31 @@ fn poses_next_to_home_poses_keep_their_solutions() {
         }
     }
 }
+
+/// With `ŷ` vertical the subdivision's chart 2 is off, and a solution on the τ = 0 family
+/// there has a vertical forearm that chart 1 cannot reach either: such poses (q3 = ±90° with
+/// q5 = 90°, the other joints 0 or θ1 = 0.3) lost their generating configuration, a regular
+/// one (`det J` ≈ 0.1, checked), before the family was solved explicitly. The answer stays
+/// uncertified (chart 1 proves nothing below `N = 2e-7`) but holds it.
+#[test]
+fn vertical_hand_axis_keeps_the_vertical_forearm_solutions() {
+    let robot = robot("articulated-duj");
+    let solver = complete::CompleteSolver::new(&robot).unwrap();
+    let deg = PI / 180.0;
+    for q in [
+        [0.0, 0.0, -90.0 * deg, 0.0, 90.0 * deg, 0.0],
+        [0.3, 0.0, -90.0 * deg, 0.0, 90.0 * deg, 0.0],
+        [0.0, 0.0, 90.0 * deg, 0.0, 90.0 * deg, 0.0],
+    ] {
+        assert!(robot.det(&q).unwrap().abs() > 1e-3, "{q:?} is singular");
+        let target = robot.fk(&q).unwrap();
+        let answer = solver.solve(&target).unwrap();
+        check_set(&robot, &answer.solutions, &target);
+        assert!(
+            contains(&robot, &answer.solutions, &q, 1e-6),
+            "{q:?}: generating configuration missing ({} solutions, certified {})",
+            answer.solutions.len(),
+            answer.certified
+        );
+    }
+}

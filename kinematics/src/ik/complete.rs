@@ -136,7 +136,9 @@
 //! at [`MAX_BOXES`] boxes per pose; at the cap the boxes left get a Newton run from their
 //! centres and the answer is not certified ([`CompleteSolve::capped`]). If `ŷ` is within
 //! `2e-7` rad of the vertical, chart 2 is off and a chart-1 box discarded for `N < 2e-7` also
-//! makes the answer uncertified.
+//! makes the answer uncertified; the τ = 0 family is then a vertical forearm with the offset
+//! horizontal, solved in closed form (the forearm origin on a horizontal circle around `P`,
+//! the elbow closing for at most four `|W_h|`) so that its solutions are returned.
 //!
 //! The initial chart-1 boxes are restricted a priori: on each θ1 arc (one shoulder branch)
 //! only the `ψ` intervals its reachable elbows can take for a forearm origin within `L` of
@@ -2373,6 +2375,12 @@ fn articulated(
     };
     let ea = yv.cross(&helper).normalize();
     let eb = yv.cross(&ea);
+    if !use_chart2 {
+        // ŷ vertical: chart 2 is off, and the τ = 0 family (ẑ_F = −ŷ, a vertical forearm,
+        // which chart 1 cannot reach) is solved explicitly instead, so that its solutions
+        // are returned (the answer stays uncertified: chart 1 proves nothing for N < 2e-7).
+        out.extend(vertical_forearm_candidates(setup, [l1, l2, l3]));
+    }
     if !use_chart2 || !chart2_needed {
         stats.certified &= certified;
         return Ok(out);
@@ -2423,6 +2431,45 @@ fn articulated(
     }
     stats.certified &= certified;
     Ok(out)
+}
+
+/// The arm candidates of the τ = 0 family when `ŷ` is vertical: the forearm along `−ŷ`
+/// (`sψ = −ŷ_z`, `cψ = 0`), the offset `u` any horizontal unit vector, so the forearm origin
+/// `W = P − L u` has `W_z = P_z` and the elbow closes when `(e·W − L1)² = L2² − (P_z −
+/// L3 sψ)²`: `|W_h|` takes at most four values (both shoulders, both signs of the root), and
+/// each fixes the angle of `u` from `P_h·u = (ρ² + L² − |W_h|²)/(2L)` up to its two signs.
+/// Candidates only: each is polished and verified by FK in [`finish`] like every other.
+fn vertical_forearm_candidates(setup: &Setup<'_>, [l1, l2, l3]: [f64; 3]) -> Vec<Candidate> {
+    let (p, l) = (setup.p, setup.l);
+    let sp = -setup.y.z.signum();
+    let psi = sp * std::f64::consts::FRAC_PI_2;
+    let r2 = l2 * l2 - (p.z - l3 * sp).powi(2);
+    let rho = p.x.hypot(p.y);
+    let mut out = Vec::new();
+    if !(r2 >= 0.0 && rho > 0.0 && l > 0.0) {
+        return out;
+    }
+    let r = r2.sqrt();
+    let alpha = p.y.atan2(p.x);
+    for (eta, reach) in [(1.0, l1 + r), (1.0, l1 - r), (-1.0, l1 + r), (-1.0, l1 - r)] {
+        // e·W = reach, with e = η W_h / |W_h|: |W_h| = η · reach must be positive.
+        let m = eta * reach;
+        if m <= 0.0 {
+            continue;
+        }
+        let c = (rho * rho + l * l - m * m) / (2.0 * l * rho);
+        if c.abs() > 1.0 + 1e-9 {
+            continue;
+        }
+        let spread = c.clamp(-1.0, 1.0).acos();
+        for phi in [alpha + spread, alpha - spread] {
+            let w = Vector3::new(p.x - l * phi.cos(), p.y - l * phi.sin(), p.z);
+            let t1 = (eta * w.y).atan2(eta * w.x);
+            let t2 = (w.z - l3 * sp).atan2(reach - l1);
+            out.push(Candidate::isolated([t1, t2, psi - t2]));
+        }
+    }
+    out
 }
 
 /// The articulated arm by the θ1 polynomial ([`crate::ik::articulated_poly`]): every

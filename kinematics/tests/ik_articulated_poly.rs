@@ -81,6 +81,8 @@ struct Tally {
     solutions: usize,
     oracle_uncertified: usize,
     double_root_generators: usize,
+    /// Poses with the hand's y axis vertical, solved by that reduction.
+    vertical: usize,
 }
 
 fn run(family: Family, n: usize, seed: u64) -> Tally {
@@ -108,7 +110,20 @@ fn run(family: Family, n: usize, seed: u64) -> Tally {
                 }
                 t.gave_up += 1;
             }
+            Reduction::VerticalHand { degree } => {
+                assert_eq!(degree, 2);
+                assert!(new.polynomial_gave_up.is_none());
+                t.vertical += 1;
+            }
             other => panic!("unexpected reduction {other}"),
+        }
+        if !new.certified && matches!(new.reduction, Reduction::VerticalHand { .. }) {
+            // The vertical-ŷ reduction uncertified (a tilt above rounding, a degenerate
+            // vertical-forearm family): it must still hold the oracle's set.
+            for s in &old.solutions {
+                assert!(contains(&r, &new.solutions, &s.joints, 1e-7));
+            }
+            continue;
         }
         if !old.certified {
             // A degenerate pose the oracle cannot certify (e.g. P exactly L from axis 1):

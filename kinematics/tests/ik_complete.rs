@@ -866,8 +866,9 @@ fn poses_next_to_home_poses_keep_their_solutions() {
 /// With `ŷ` vertical the subdivision's chart 2 is off, and a solution on the τ = 0 family
 /// there has a vertical forearm that chart 1 cannot reach either: such poses (q3 = ±90° with
 /// q5 = 90°, the other joints 0 or θ1 = 0.3) lost their generating configuration, a regular
-/// one (`det J` ≈ 0.1, checked), before the family was solved explicitly. The answer stays
-/// uncertified (chart 1 proves nothing below `N = 2e-7`) but holds it.
+/// one (`det J` ≈ 0.1, checked), before the family was solved explicitly. (Since the
+/// vertical-ŷ reduction, such answers are also certified: see
+/// `vertical_hand_axis_poses_are_certified_and_complete`.)
 #[test]
 fn vertical_hand_axis_keeps_the_vertical_forearm_solutions() {
     let robot = robot("articulated-duj");
@@ -889,4 +890,82 @@ fn vertical_hand_axis_keeps_the_vertical_forearm_solutions() {
             answer.certified
         );
     }
+}
+
+/// The hand's y axis exactly vertical (`ŷ = ±z`, the pose's other axes at a random azimuth,
+/// the position of a random configuration's): the common pose of tasks written in world
+/// axes, where the θ1 polynomial degenerates and the subdivision's second chart is off.
+/// The answer must come from the vertical-ŷ reduction, be certified (bar a degenerate
+/// pose), contain every solution a 200-start LM search finds, and contain the subdivision's
+/// set — equal to it where the subdivision certifies (independent references: neither uses
+/// the reduction). Before it, a quarter of such poses hit the subdivision's box cap (22 ms,
+/// not certified) and some lost solutions.
+#[test]
+fn vertical_hand_axis_poses_are_certified_and_complete() {
+    let robot = robot("articulated-duj");
+    let solver = complete::CompleteSolver::new(&robot).unwrap();
+    let mut rng = SplitMix64::new(31);
+    let lm = NumericOptions {
+        max_iterations: 40,
+        ..NumericOptions::default()
+    };
+    let (mut certified, mut equal_to_subdivision, mut total, mut lm_found) = (0, 0, 0, 0);
+    let poses = 24;
+    for k in 0..poses {
+        let q = uniform_q(&robot, &mut rng, (0.0, 0.0), (-PI, PI));
+        let mut target = robot.fk(&q).unwrap();
+        let azimuth = rng.uniform(-PI, PI);
+        let up = if k % 2 == 0 { 1.0 } else { -1.0 };
+        // Columns x = (cos a, sin a, 0), y = (0, 0, ±1), z = x × y: exact zeros in ŷ_h.
+        let (sa, ca) = azimuth.sin_cos();
+        let columns = [[ca, sa, 0.0], [0.0, 0.0, up], [sa * up, -ca * up, 0.0]];
+        for (c, col) in columns.iter().enumerate() {
+            for r in 0..3 {
+                target[(r, c)] = col[r];
+            }
+        }
+        let answer = solver.solve(&target).unwrap();
+        assert_eq!(
+            answer.reduction,
+            Reduction::VerticalHand { degree: 2 },
+            "pose {k}: {:?}",
+            answer.polynomial_gave_up
+        );
+        check_set(&robot, &answer.solutions, &target);
+        if answer.certified {
+            certified += 1;
+        } else {
+            eprintln!("pose {k}: {:?}", answer.completeness().reasons);
+        }
+        total += answer.solutions.len();
+        let sub = solver.solve_subdivision(&target).unwrap();
+        for s in &sub.solutions {
+            assert_ne!(
+                same_solution(&robot, &answer.solutions, &s.joints, &target),
+                Match::None,
+                "pose {k}: the subdivision's {:?} is missing",
+                s.joints
+            );
+        }
+        if sub.certified {
+            assert_eq!(sub.solutions.len(), answer.solutions.len(), "pose {k}");
+            equal_to_subdivision += 1;
+        }
+        let found = numeric::many_start(&robot, &target, 200, 77 + k as u64, &lm);
+        lm_found += found.len();
+        for s in &found {
+            assert_ne!(
+                same_solution(&robot, &answer.solutions, &s.joints, &target),
+                Match::None,
+                "pose {k}: LM found {:?}, not in the answer ({} solutions)",
+                s.joints,
+                answer.solutions.len()
+            );
+        }
+    }
+    eprintln!(
+        "vertical ŷ: {poses} poses, {certified} certified, {total} solutions, {lm_found} LM solutions, {equal_to_subdivision} equal to a certified subdivision"
+    );
+    assert!(certified >= poses - 2, "{certified} of {poses} certified");
+    assert!(total > 5 * poses, "{total} solutions");
 }

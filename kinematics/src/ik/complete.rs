@@ -253,6 +253,14 @@ pub enum Reduction {
         /// Trigonometric degree of the polynomial.
         degree: usize,
     },
+    /// Articulated with the hand's y axis vertical: θ1 is the azimuth of `P` or its
+    /// opposite, and the offset direction's angle is a root of one trigonometric polynomial
+    /// per shoulder ([`crate::ik::articulated_vertical`]), isolated with a certificate; the
+    /// vertical-forearm family in closed form.
+    VerticalHand {
+        /// Trigonometric degree of the polynomial.
+        degree: usize,
+    },
 }
 
 impl std::fmt::Display for Reduction {
@@ -265,6 +273,10 @@ impl std::fmt::Display for Reduction {
             Reduction::ThetaPolynomial { degree } => {
                 write!(f, "θ1 trigonometric polynomial of degree {degree}")
             }
+            Reduction::VerticalHand { degree } => write!(
+                f,
+                "vertical hand y axis: offset-angle trigonometric polynomial of degree {degree}"
+            ),
         }
     }
 }
@@ -314,6 +326,9 @@ pub struct CompleteSolve {
     pub singular_boxes: usize,
     /// Largest half-width of a singular region (radians in each chart coordinate; 0 if none).
     pub singular_radius: f64,
+    /// Why the answer is not certified, for checks the counters above do not describe (one
+    /// sentence each; then `certified` is false).
+    pub uncertified_reasons: Vec<String>,
 }
 
 impl CompleteSolve {
@@ -336,6 +351,7 @@ impl CompleteSolve {
             singular_regions: 0,
             singular_boxes: 0,
             singular_radius: 0.0,
+            uncertified_reasons: Vec::new(),
         }
     }
 
@@ -352,7 +368,9 @@ impl CompleteSolve {
                  undecided boxes may be missing",
                 self.reduction
             ));
-        } else if self.unresolved_boxes > 0 || self.singular_regions == 0 {
+        } else if self.unresolved_boxes > 0
+            || (self.singular_regions == 0 && self.uncertified_reasons.is_empty())
+        {
             reasons.push(format!(
                 "the complete solver ({}) left {} minimal box(es) undecided (handed to \
                  Newton): a solution there may be missing",
@@ -373,6 +391,7 @@ impl CompleteSolve {
                 self.reduction, self.singular_regions, self.singular_radius
             ));
         }
+        reasons.extend(self.uncertified_reasons.iter().cloned());
         Completeness {
             certified: false,
             reasons,
@@ -2439,25 +2458,55 @@ fn articulated(
 /// L3 sψ)²`: `|W_h|` takes at most four values (both shoulders, both signs of the root), and
 /// each fixes the angle of `u` from `P_h·u = (ρ² + L² − |W_h|²)/(2L)` up to its two signs.
 /// Candidates only: each is polished and verified by FK in [`finish`] like every other.
-fn vertical_forearm_candidates(setup: &Setup<'_>, [l1, l2, l3]: [f64; 3]) -> Vec<Candidate> {
+fn vertical_forearm_candidates(setup: &Setup<'_>, lengths: [f64; 3]) -> Vec<Candidate> {
+    vertical_forearm_family(setup, lengths).0
+}
+
+/// [`vertical_forearm_candidates`], and why the family's closed form is not a proof that it
+/// has no other member, if it is not: a double value (a square root or an arc cosine at
+/// the edge of its domain within 1e-9, a tangency where two members merge), or a forearm
+/// origin on the first axis (θ1 free).
+fn vertical_forearm_family(
+    setup: &Setup<'_>,
+    [l1, l2, l3]: [f64; 3],
+) -> (Vec<Candidate>, Option<String>) {
     let (p, l) = (setup.p, setup.l);
     let sp = -setup.y.z.signum();
     let psi = sp * std::f64::consts::FRAC_PI_2;
     let r2 = l2 * l2 - (p.z - l3 * sp).powi(2);
     let rho = p.x.hypot(p.y);
     let mut out = Vec::new();
+    let mut degenerate = None;
+    if r2.abs() <= 1e-9 * l2 * l2 {
+        degenerate = Some(format!(
+            "the vertical-forearm family is at a tangency (its elbow closure has a double root, r² = {r2:.3e} m²)"
+        ));
+    }
     if !(r2 >= 0.0 && rho > 0.0 && l > 0.0) {
-        return out;
+        return (out, degenerate);
     }
     let r = r2.sqrt();
     let alpha = p.y.atan2(p.x);
     for (eta, reach) in [(1.0, l1 + r), (1.0, l1 - r), (-1.0, l1 + r), (-1.0, l1 - r)] {
         // e·W = reach, with e = η W_h / |W_h|: |W_h| = η · reach must be positive.
         let m = eta * reach;
+        if m.abs() <= 1e-12 * (l1 + l2 + l3) {
+            degenerate.get_or_insert_with(|| {
+                "a vertical-forearm configuration has its forearm origin on the first axis (θ1 free)"
+                    .into()
+            });
+        }
         if m <= 0.0 {
             continue;
         }
         let c = (rho * rho + l * l - m * m) / (2.0 * l * rho);
+        if (c.abs() - 1.0).abs() <= 1e-9 {
+            degenerate.get_or_insert_with(|| {
+                format!(
+                    "two vertical-forearm configurations merge (offset direction at the edge of its range, cos = {c:.12})"
+                )
+            });
+        }
         if c.abs() > 1.0 + 1e-9 {
             continue;
         }
@@ -2469,7 +2518,119 @@ fn vertical_forearm_candidates(setup: &Setup<'_>, [l1, l2, l3]: [f64; 3]) -> Vec
             out.push(Candidate::isolated([t1, t2, psi - t2]));
         }
     }
-    out
+    (out, degenerate)
+}
+
+/// `ŷ` within this distance of the vertical (`|ŷ_h|`, the sine of the angle) is solved by
+/// [`articulated_vertical`]: about where the subdivision's second chart is off. Only a `ŷ`
+/// within [`VERTICAL_SNAP`] of the vertical is certified there.
+pub const VERTICAL_Y: f64 = 2e-7;
+
+/// `ŷ` within this distance of the vertical (`|ŷ_h|`, four units of rounding) is vertical
+/// for [`articulated_vertical`]'s certificate. Every certificate of this module is one for
+/// the `{H}` origin and axes as computed in frame 0 from the commanded pose, which carry
+/// rounding of this size already (a rotation built with `cos(π/2) = 6e-17` has such a
+/// tilt); a larger tilt is solved as vertical but not certified.
+pub const VERTICAL_SNAP: f64 = 4.0 * f64::EPSILON;
+
+/// The articulated arm with the hand's y axis vertical ([`crate::ik::articulated_vertical`]):
+/// for each shoulder the certified roots of the closure polynomial, and the vertical-forearm
+/// family ([`vertical_forearm_family`]); every candidate finished (polished and FK-verified
+/// on the commanded pose) like the subdivision's. Certified when `|ŷ_h| ≤`
+/// [`VERTICAL_SNAP`], every root is isolated and the family is not degenerate; a `ŷ`
+/// tilted by at most [`VERTICAL_Y`] is solved as if vertical and the answer says it is not
+/// certified.
+/// `Ok(Err(reason))` when it gives up (a near-double root, `P` on the first axis, a root
+/// without an FK-verified solution): the caller runs the subdivision.
+fn articulated_vertical(
+    setup: &Setup<'_>,
+    [l1, l2, l3]: [f64; 3],
+    stats: &mut CompleteSolve,
+) -> Result<Result<(), String>, IkError> {
+    use crate::ik::articulated_vertical::{Closure, MAX_ROOTS, isolate};
+    let (p, l) = (setup.p, setup.l);
+    let tilt = setup.y.x.hypot(setup.y.y);
+    let rho = p.x.hypot(p.y);
+    if !(rho > 1e-9 * (l1 + l2 + l3)) {
+        return Ok(Err(
+            "ŷ vertical with P on the first axis: θ1 is not fixed by the pose".into(),
+        ));
+    }
+    stats.reduction = Reduction::VerticalHand { degree: 2 };
+    let y_z = if setup.y.z < 0.0 { -1.0 } else { 1.0 };
+    let phi_y = y_z * std::f64::consts::FRAC_PI_2;
+    let wrapped = |a: f64, b: f64| crate::ik::types::wrap_angle(a - b).abs();
+    // A tilted ŷ moves the solutions off the vertical ones (by about L·tilt/N in θ1): the
+    // polish's own guard then.
+    let same = if tilt <= VERTICAL_SNAP { 1e-6 } else { 1e-3 };
+    // Whether some solution found so far has the candidate's arm joints: each root must give
+    // one (it may coincide with another root's, e.g. a root of f at N = 0 is also a member
+    // of the vertical-forearm family).
+    let has_arm = |stats: &CompleteSolve, x: &[f64; 3]| {
+        let arm = &setup.structure.arm;
+        stats
+            .solutions
+            .iter()
+            .chain(&stats.singular_continua)
+            .any(|s| {
+                (0..3).all(|k| {
+                    let v = x[k] - arm.offsets[k];
+                    let q = s.joints[arm.joints[k]];
+                    if setup.robot.model().joints[arm.joints[k]].kind == JointKind::Revolute {
+                        wrapped(v, q) < same
+                    } else {
+                        (v - q).abs() < same
+                    }
+                })
+            })
+    };
+    for eta in [1.0, -1.0] {
+        let a = eta * rho - l1;
+        let f = Closure::new(a, p.z, y_z, l, [l1, l2, l3]);
+        let mut brackets = [(0.0, 0.0); MAX_ROOTS];
+        let n = match isolate(&f, &mut brackets) {
+            Ok(n) => n,
+            Err(why) => return Ok(Err(why.to_string())),
+        };
+        let t1 = (eta * p.y).atan2(eta * p.x);
+        for &(lo, hi) in &brackets[..n] {
+            let mu = f.refine(lo, hi);
+            stats.reduced_roots += 1;
+            stats.certified_roots += 1;
+            let (sm, cm) = mu.sin_cos();
+            let psi = 2.0 * mu - phi_y;
+            let (sp, cp) = psi.sin_cos();
+            let t2 = (p.z - l * sm - l3 * sp).atan2(a - l * cm - l3 * cp);
+            let x = [t1, t2, psi - t2];
+            finish(setup, &[Candidate::isolated(x)], stats)?;
+            if !has_arm(stats, &x) {
+                return Ok(Err(format!(
+                    "the certified root μ = {mu:.12} of the vertical-ŷ closure polynomial gave no FK-verified solution"
+                )));
+            }
+        }
+    }
+    let (family, degenerate) = vertical_forearm_family(setup, [l1, l2, l3]);
+    for c in &family {
+        stats.reduced_roots += 1;
+        finish(setup, std::slice::from_ref(c), stats)?;
+        if !has_arm(stats, &c.x) {
+            return Ok(Err(
+                "a vertical-forearm configuration gave no FK-verified solution".into(),
+            ));
+        }
+    }
+    if let Some(why) = degenerate {
+        stats.certified = false;
+        stats.uncertified_reasons.push(why);
+    }
+    if tilt > VERTICAL_SNAP {
+        stats.certified = false;
+        stats.uncertified_reasons.push(format!(
+            "the hand's y axis is {tilt:.1e} rad from the vertical: solved as if vertical (certified only there) and polished on the pose; solutions the tilt creates at a singular configuration are not excluded"
+        ));
+    }
+    Ok(Ok(()))
 }
 
 /// The articulated arm by the θ1 polynomial ([`crate::ik::articulated_poly`]): every
@@ -2492,6 +2653,9 @@ fn articulated_polynomial(
         l3,
         l: setup.l,
     };
+    if setup.y.x.hypot(setup.y.y) <= VERTICAL_Y {
+        return articulated_vertical(setup, [l1, l2, l3], stats);
+    }
     let p = [setup.p.x, setup.p.y, setup.p.z];
     let y = [setup.y.x, setup.y.y, setup.y.z];
     let mut roots = [articulated_poly::ArmRoot::EMPTY; articulated_poly::MAX_ROOTS];

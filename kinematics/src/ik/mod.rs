@@ -7,6 +7,7 @@
 
 pub mod arm;
 pub mod articulated_poly;
+pub mod articulated_vertical;
 pub mod closed_form;
 pub mod complete;
 mod family;

@@ -121,7 +121,12 @@ fn run(family: Family, n: usize, seed: u64) -> Tally {
             // The vertical-ŷ reduction uncertified (a tilt above rounding, a degenerate
             // vertical-forearm family): it must still hold the oracle's set.
             for s in &old.solutions {
-                assert!(contains(&r, &new.solutions, &s.joints, 1e-7));
+                assert!(
+                    contains(&r, &new.solutions, &s.joints, 1e-7),
+                    "{family:?} #{i} q = {q:?}: the subdivision's {:?} missing (uncertified: {:?})",
+                    s.joints,
+                    new.completeness().reasons
+                );
             }
             continue;
         }

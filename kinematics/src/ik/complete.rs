@@ -2402,6 +2402,7 @@ fn articulated(
     }
     if !use_chart2 || !chart2_needed {
         stats.certified &= certified;
+        out.extend(capped_near_vertical(setup, [l1, l2, l3], stats));
         return Ok(out);
     }
     // Uneven in r for the same reason: the τ = 0 roots are at r = 0 exactly.
@@ -2449,7 +2450,33 @@ fn articulated(
         }
     }
     stats.certified &= certified;
+    out.extend(capped_near_vertical(setup, [l1, l2, l3], stats));
     Ok(out)
+}
+
+/// `ŷ` within this distance of the vertical (`|ŷ_h|`) has its vertical-ŷ candidates added
+/// to a subdivision that hit its cap ([`capped_near_vertical`]).
+pub const NEAR_VERTICAL_Y: f64 = 1e-3;
+
+/// Where the subdivision hit its box cap (not certified) with `ŷ` within
+/// [`NEAR_VERTICAL_Y`] of the vertical — the boxes pile up against the vertical forearm
+/// there — the candidates of the exactly vertical pose ([`vertical_roots`],
+/// [`vertical_forearm_family`]): the solutions move by about `L·tilt/N` from them, within
+/// reach of the polish in [`finish`], so the uncertified answer still holds them (at a tilt
+/// of 1e-6 rad, 74 of 5,376 solutions on 400 random positions were missing without them).
+fn capped_near_vertical(
+    setup: &Setup<'_>,
+    lengths: [f64; 3],
+    stats: &CompleteSolve,
+) -> Vec<Candidate> {
+    if !stats.capped || setup.y.x.hypot(setup.y.y) > NEAR_VERTICAL_Y {
+        return Vec::new();
+    }
+    let mut out: Vec<Candidate> = vertical_roots(setup, lengths)
+        .map(|r| r.into_iter().map(|(_, c)| c).collect())
+        .unwrap_or_default();
+    out.extend(vertical_forearm_family(setup, lengths).0);
+    out
 }
 
 /// The arm candidates of the τ = 0 family when `ŷ` is vertical: the forearm along `−ŷ`
@@ -2482,10 +2509,11 @@ fn vertical_forearm_family(
             "the vertical-forearm family is at a tangency (its elbow closure has a double root, r² = {r2:.3e} m²)"
         ));
     }
-    if !(r2 >= 0.0 && rho > 0.0 && l > 0.0) {
+    // A tangency within rounding (a folded or stretched elbow) still gives its candidate.
+    if !((r2 >= 0.0 || degenerate.is_some()) && rho > 0.0 && l > 0.0) {
         return (out, degenerate);
     }
-    let r = r2.sqrt();
+    let r = r2.max(0.0).sqrt();
     let alpha = p.y.atan2(p.x);
     for (eta, reach) in [(1.0, l1 + r), (1.0, l1 - r), (-1.0, l1 + r), (-1.0, l1 - r)] {
         // e·W = reach, with e = η W_h / |W_h|: |W_h| = η · reach must be positive.
@@ -2547,18 +2575,8 @@ fn articulated_vertical(
     [l1, l2, l3]: [f64; 3],
     stats: &mut CompleteSolve,
 ) -> Result<Result<(), String>, IkError> {
-    use crate::ik::articulated_vertical::{Closure, MAX_ROOTS, isolate};
-    let (p, l) = (setup.p, setup.l);
     let tilt = setup.y.x.hypot(setup.y.y);
-    let rho = p.x.hypot(p.y);
-    if !(rho > 1e-9 * (l1 + l2 + l3)) {
-        return Ok(Err(
-            "ŷ vertical with P on the first axis: θ1 is not fixed by the pose".into(),
-        ));
-    }
     stats.reduction = Reduction::VerticalHand { degree: 2 };
-    let y_z = if setup.y.z < 0.0 { -1.0 } else { 1.0 };
-    let phi_y = y_z * std::f64::consts::FRAC_PI_2;
     let wrapped = |a: f64, b: f64| crate::ik::types::wrap_angle(a - b).abs();
     // A tilted ŷ moves the solutions off the vertical ones (by about L·tilt/N in θ1): the
     // polish's own guard then.
@@ -2584,30 +2602,18 @@ fn articulated_vertical(
                 })
             })
     };
-    for eta in [1.0, -1.0] {
-        let a = eta * rho - l1;
-        let f = Closure::new(a, p.z, y_z, l, [l1, l2, l3]);
-        let mut brackets = [(0.0, 0.0); MAX_ROOTS];
-        let n = match isolate(&f, &mut brackets) {
-            Ok(n) => n,
-            Err(why) => return Ok(Err(why.to_string())),
-        };
-        let t1 = (eta * p.y).atan2(eta * p.x);
-        for &(lo, hi) in &brackets[..n] {
-            let mu = f.refine(lo, hi);
-            stats.reduced_roots += 1;
-            stats.certified_roots += 1;
-            let (sm, cm) = mu.sin_cos();
-            let psi = 2.0 * mu - phi_y;
-            let (sp, cp) = psi.sin_cos();
-            let t2 = (p.z - l * sm - l3 * sp).atan2(a - l * cm - l3 * cp);
-            let x = [t1, t2, psi - t2];
-            finish(setup, &[Candidate::isolated(x)], stats)?;
-            if !has_arm(stats, &x) {
-                return Ok(Err(format!(
-                    "the certified root μ = {mu:.12} of the vertical-ŷ closure polynomial gave no FK-verified solution"
-                )));
-            }
+    let roots = match vertical_roots(setup, [l1, l2, l3]) {
+        Ok(r) => r,
+        Err(why) => return Ok(Err(why)),
+    };
+    for (mu, c) in &roots {
+        stats.reduced_roots += 1;
+        stats.certified_roots += 1;
+        finish(setup, std::slice::from_ref(c), stats)?;
+        if !has_arm(stats, &c.x) {
+            return Ok(Err(format!(
+                "the certified root μ = {mu:.12} of the vertical-ŷ closure polynomial gave no FK-verified solution"
+            )));
         }
     }
     let (family, degenerate) = vertical_forearm_family(setup, [l1, l2, l3]);
@@ -2620,6 +2626,22 @@ fn articulated_vertical(
             ));
         }
     }
+    // θ6 = ±90° is a continuum in θ5 that only the subdivision's second chart classifies
+    // (the vertical-forearm family's c5 = 0 is regular: its wrist comes from the offset).
+    let WristStructure::Duj { joints, .. } = setup.structure.wrist else {
+        return Ok(Err("no DUJ wrist".into()));
+    };
+    if !stats.singular_continua.is_empty()
+        || stats
+            .solutions
+            .iter()
+            .any(|s| s.joints[joints[2]].cos().abs() < 1e-6)
+    {
+        return Ok(Err(
+            "a solution at (or within 1e-6 of) θ6 = ±90°, where the DUJ wrist has a continuum in θ5"
+                .into(),
+        ));
+    }
     if let Some(why) = degenerate {
         stats.certified = false;
         stats.uncertified_reasons.push(why);
@@ -2631,6 +2653,41 @@ fn articulated_vertical(
         ));
     }
     Ok(Ok(()))
+}
+
+/// The arm candidates of [`articulated_vertical`]'s closure roots, both shoulders, each with
+/// its offset angle μ (`ŷ` taken as vertical with the sign of `ŷ_z`); `Err(reason)` when the
+/// isolation gives up or `P` is on the first axis (θ1 not fixed by the pose).
+fn vertical_roots(
+    setup: &Setup<'_>,
+    [l1, l2, l3]: [f64; 3],
+) -> Result<Vec<(f64, Candidate)>, String> {
+    use crate::ik::articulated_vertical::{Closure, MAX_ROOTS, isolate};
+    let (p, l) = (setup.p, setup.l);
+    let rho = p.x.hypot(p.y);
+    if !(rho > 1e-9 * (l1 + l2 + l3)) {
+        return Err("ŷ vertical with P on the first axis: θ1 is not fixed by the pose".into());
+    }
+    let y_z = if setup.y.z < 0.0 { -1.0 } else { 1.0 };
+    let phi_y = y_z * std::f64::consts::FRAC_PI_2;
+    let mut out = Vec::with_capacity(2 * MAX_ROOTS);
+    for eta in [1.0, -1.0] {
+        let a = eta * rho - l1;
+        let f = Closure::new(a, p.z, y_z, l, [l1, l2, l3]);
+        let mut brackets = [(0.0, 0.0); MAX_ROOTS];
+        let n = isolate(&f, &mut brackets).map_err(|why| why.to_string())?;
+        let t1 = (eta * p.y).atan2(eta * p.x);
+        for &(lo, hi) in &brackets[..n] {
+            let mu = f.refine(lo, hi);
+            let (sm, cm) = mu.sin_cos();
+            let psi = 2.0 * mu - phi_y;
+            let (sp, cp) = psi.sin_cos();
+            // e·W − L1 = a − L cos μ, W_z = P_z − L sin μ.
+            let t2 = (p.z - l * sm - l3 * sp).atan2(a - l * cm - l3 * cp);
+            out.push((mu, Candidate::isolated([t1, t2, psi - t2])));
+        }
+    }
+    Ok(out)
 }
 
 /// The articulated arm by the θ1 polynomial ([`crate::ik::articulated_poly`]): every

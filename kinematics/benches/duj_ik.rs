@@ -7,7 +7,8 @@
 //! solve, no completeness proof, no FK check), and branch following from the zero seed
 //! (`PreparedSolver::on_seed_branch`: one run when the seed's branch is certified). The
 //! group `duj_ik_home_poses` times every solution at four singular home-like poses, one
-//! pose per function.
+//! pose per function; `duj_ik_vertical_hand` every solution at 256 poses with the hand's y
+//! axis exactly vertical (the vertical-ŷ reduction), after a per-pose pass like the above.
 //!
 //! One criterion iteration solves all 1,024 poses: divide by 1,024 for the mean per pose
 //! (criterion's throughput line gives poses/s). Before the criterion groups, a per-pose
@@ -425,6 +426,71 @@ fn bench(c: &mut Criterion) {
         group.finish();
     }
     home_poses(c);
+    vertical_hand_poses(c);
+}
+
+/// Every solution at 256 seeded poses with the hand's y axis exactly vertical (`ŷ = ±z`,
+/// x at a random azimuth, the position of a random configuration's): the vertical-ŷ
+/// reduction of the complete solver (`kinematics::ik::articulated_vertical`).
+fn vertical_hand_poses(c: &mut Criterion) {
+    let robot = &robots::ArticulatedDuj;
+    let prepared = PreparedSolver::new(robot).unwrap();
+    let mut rng = StdRng::seed_from_u64(23);
+    let targets: Vec<Matrix4<f64>> = (0..256)
+        .map(|k| {
+            let q: [f64; 6] = core::array::from_fn(|_| rng.random_range(-PI..PI));
+            let mut t = robot.fk_unchecked(&q);
+            let (sa, ca) = rng.random_range(-PI..PI).sin_cos();
+            let up = if k % 2 == 0 { 1.0 } else { -1.0 };
+            let columns = [[ca, sa, 0.0], [0.0, 0.0, up], [sa * up, -ca * up, 0.0]];
+            for (col, v) in columns.iter().enumerate() {
+                for row in 0..3 {
+                    t[(row, col)] = v[row];
+                }
+            }
+            t
+        })
+        .collect();
+    let (mut certified, mut solutions, mut unreachable) = (0, 0, 0);
+    let mut times: Vec<f64> = targets
+        .iter()
+        .map(|t| {
+            match prepared.solve_modulo_turns(t) {
+                Ok((s, c)) => {
+                    solutions += s.len();
+                    certified += usize::from(c.certified);
+                }
+                Err(_) => unreachable += 1,
+            }
+            (0..3)
+                .map(|_| {
+                    let start = Instant::now();
+                    black_box(prepared.solve_all(black_box(t)).ok());
+                    start.elapsed().as_secs_f64() * 1e6
+                })
+                .fold(f64::INFINITY, f64::min)
+        })
+        .collect();
+    times.sort_by(f64::total_cmp);
+    let at = |p: f64| times[((times.len() - 1) as f64 * p).round() as usize];
+    eprintln!(
+        "duj_ik_vertical_hand: 256 poses, certified {certified} (unreachable {unreachable}), {solutions} solutions; solve_all prepared median {:.2} µs, p90 {:.2}, p99 {:.2}, max {:.2}",
+        at(0.5),
+        at(0.9),
+        at(0.99),
+        at(1.0)
+    );
+    let mut group = c.benchmark_group("duj_ik_vertical_hand/generated");
+    group.throughput(Throughput::Elements(targets.len() as u64));
+    group.sample_size(10);
+    group.bench_function("solve_all_prepared", |b| {
+        b.iter(|| {
+            for t in &targets {
+                black_box(prepared.solve_all(black_box(t)).ok());
+            }
+        })
+    });
+    group.finish();
 }
 
 /// Every solution at home-like poses (generated robot, prepared solver): the stretched arm

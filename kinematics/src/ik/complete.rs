@@ -105,6 +105,18 @@
 //! [`CompleteSolve::polynomial_gave_up`]) the subdivision below runs instead;
 //! [`CompleteSolver::solve_subdivision`] runs only the subdivision (the tests' oracle).
 //!
+//! *Articulated, hand's y axis vertical* (`|ŷ_h| ≤` [`VERTICAL_Y`]; the common pose of tasks
+//! written in world axes, where the θ1 polynomial degenerates, `C ≡ 0`, and chart 2 is off):
+//! θ1 is the azimuth of `P` or its opposite, and the offset direction's angle in the arm plane
+//! is a root of one trigonometric polynomial of degree 2 per shoulder, isolated with a
+//! certificate ([`crate::ik::articulated_vertical`]; [`Reduction::VerticalHand`]); the
+//! vertical-forearm family (`N = 0`, below) in closed form. Certified when `|ŷ_h| ≤`
+//! [`VERTICAL_SNAP`] (four units of rounding) and the family is not at a tangency; a larger
+//! tilt is solved as vertical, polished on the pose, and said not to be certified. It gives
+//! up to the subdivision at a near-double root, with `P` on the first axis, or at a
+//! continuum (θ6 = ±90°). Before it, a quarter of such poses hit the subdivision's box cap
+//! (22 ms, not certified, some solutions lost).
+//!
 //! *Articulated, subdivision*: for each chart and label the domain is covered by boxes — chart 1 only on
 //! the two arcs `|e⊥·P| ≤ L` in θ1 (exact: `e⊥·W = 0` and `W = P − L u`), the whole circle
 //! when `P` is within `L` of the first axis — and subdivided with interval arithmetic
@@ -138,7 +150,9 @@
 //! `2e-7` rad of the vertical, chart 2 is off and a chart-1 box discarded for `N < 2e-7` also
 //! makes the answer uncertified; the τ = 0 family is then a vertical forearm with the offset
 //! horizontal, solved in closed form (the forearm origin on a horizontal circle around `P`,
-//! the elbow closing for at most four `|W_h|`) so that its solutions are returned.
+//! the elbow closing for at most four `|W_h|`) so that its solutions are returned. A capped
+//! subdivision with `ŷ` within [`NEAR_VERTICAL_Y`] of the vertical also polishes the
+//! vertical-ŷ candidates, so that its uncertified answer holds their solutions.
 //!
 //! The initial chart-1 boxes are restricted a priori: on each θ1 arc (one shoulder branch)
 //! only the `ψ` intervals its reachable elbows can take for a forearm origin within `L` of

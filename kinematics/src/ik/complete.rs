@@ -111,11 +111,13 @@
 //! is a root of one trigonometric polynomial of degree 2 per shoulder, isolated with a
 //! certificate ([`crate::ik::articulated_vertical`]; [`Reduction::VerticalHand`]); the
 //! vertical-forearm family (`N = 0`, below) in closed form. Certified when `|ŷ_h| ≤`
-//! [`VERTICAL_SNAP`] (four units of rounding) and the family is not at a tangency; a larger
-//! tilt is solved as vertical, polished on the pose, and said not to be certified. It gives
-//! up to the subdivision at a near-double root, with `P` on the first axis, or at a
-//! continuum (θ6 = ±90°). Before it, a quarter of such poses hit the subdivision's box cap
-//! (22 ms, not certified, some solutions lost).
+//! [`VERTICAL_SNAP`] (four units of rounding) and the family is not at a tangency. A larger
+//! tilt goes to the subdivision, whose second chart near the vertical is [`ArtBand`]
+//! (regular at a vertical forearm) — except with `P` within `L` of the first axis, where a
+//! tilt up to [`VERTICAL_Y`] is solved as vertical, polished on the pose, and said not to be
+//! certified. It gives up to the subdivision at a near-double root, with `P` on the first
+//! axis, or at a continuum (θ6 = ±90°). Before it, a quarter of such poses hit the
+//! subdivision's box cap (22 ms, not certified, some solutions lost).
 //!
 //! *Articulated, subdivision*: for each chart and label the domain is covered by boxes — chart 1 only on
 //! the two arcs `|e⊥·P| ≤ L` in θ1 (exact: `e⊥·W = 0` and `W = P − L u`), the whole circle
@@ -146,8 +148,13 @@
 //! verifies is returned; [`CompleteSolve::certified`] is `false` then (near-double roots:
 //! two solutions merging at a tangency or at an arm/coupled singularity). The work is capped
 //! at [`MAX_BOXES`] boxes per pose; at the cap the boxes left get a Newton run from their
-//! centres and the answer is not certified ([`CompleteSolve::capped`]). If `ŷ` is within
-//! `2e-7` rad of the vertical, chart 2 is off and a chart-1 box discarded for `N < 2e-7` also
+//! centres and the answer is not certified ([`CompleteSolve::capped`]). With `ŷ` within
+//! [`BAND_VERTICAL`] of the vertical and `P` farther than `L` from the first axis, chart 2
+//! takes the arm plane from `W` instead of `ẑ_F` ([`ArtBand`]), which keeps it regular at a
+//! vertical forearm and at its full width (chart 2 proper must shrink to `tan(α/2)` around
+//! `−ŷ` to keep a vertical forearm out, and chart 1 was left the region down to `N ≈ α`:
+//! at tilts of 1e-6–1e-4 rad it hit the cap on up to a quarter of the poses, 10–35 ms). Else,
+//! if `ŷ` is within `2e-7` rad of the vertical, chart 2 is off and a chart-1 box discarded for `N < 2e-7` also
 //! makes the answer uncertified; the τ = 0 family is then a vertical forearm with the offset
 //! horizontal, solved in closed form (the forearm origin on a horizontal circle around `P`,
 //! the elbow closing for at most four `|W_h|`) so that its solutions are returned. A capped
@@ -1687,6 +1694,85 @@ impl Chart for ArtNear {
     }
 }
 
+/// Chart 2 with the arm plane taken from the forearm origin instead of the forearm: the
+/// same unknowns `(r, φ)`, `ẑ_F` and `W` as [`ArtNear`], but `e = η W_h/|W_h|`, so that
+/// `(cψ, sψ) = (η ẑ_F,h·W_h/|W_h|, ẑ_{F,z})`. A vertical forearm (`ẑ_F,h = 0`, where
+/// [`ArtNear`]'s `e` is undefined and its `g1, g2` vanish together) is then a regular point:
+/// it lies in every vertical plane, and the elbow closes or not. Used where `ŷ` is so close
+/// to the vertical that [`ArtNear`] would have to shrink around `−ŷ` to keep a vertical
+/// forearm out ([`BAND_VERTICAL`]), and only with `P` farther than `L` from the first axis
+/// (`|W_h| ≥ ρ − L > 0`: the arm plane is defined on the whole chart).
+struct ArtBand(ArtNear);
+
+/// `ŷ` closer to the vertical than this angle (radians) uses [`ArtBand`] for chart 2 when `P`
+/// is farther than `L` from the first axis: [`ArtNear`] would have to be narrower than
+/// [`CHART2_R`] there (its radius `tan(α/2)`), and chart 1 then has to go down to `N ≈ α`,
+/// where it is slow (the subdivision hit its cap on up to a quarter of such poses).
+pub const BAND_VERTICAL: f64 = 0.1;
+
+impl ArtBand {
+    /// `(η ẑ_F,h·W_h, |W_h|)`: `cψ |W_h|` and the distance of the forearm origin from axis 1.
+    fn plane<T: Num>(&self, z: &[T; 3], w: &[T; 3]) -> (T, T) {
+        let zw = z[0].mul(w[0]).add(z[1].mul(w[1])).scale(self.0.eta);
+        (zw, w[0].sqr().add(w[1].sqr()).sqrt())
+    }
+
+    /// The arm at a root `x`: `(θ1, ψ, W)` in reference variables; `None` if the forearm
+    /// origin is on the first axis.
+    fn arm_at(&self, x: Vector2<f64>) -> Option<(f64, f64, Vector3<f64>)> {
+        let eta = self.0.eta;
+        let (z, w) = self.0.geometry(x.x, x.y);
+        let wh = w[0].hypot(w[1]);
+        if wh == 0.0 {
+            return None;
+        }
+        let cp = eta * (z[0] * w[0] + z[1] * w[1]) / wh;
+        let t1 = (eta * w[1]).atan2(eta * w[0]);
+        Some((t1, z[2].atan2(cp), Vector3::new(w[0], w[1], w[2])))
+    }
+}
+
+impl Chart for ArtBand {
+    fn skip(&self) -> u8 {
+        self.0.skip
+    }
+    /// The shoulder is `η` itself (`e·W_h = η|W_h|`); the elbow sign is that of
+    /// `K3 sψ − W_z cψ` with `K3 = η|W_h| − L1`, times `|W_h| > 0`.
+    fn branch_of_box(&self, x: &Box2) -> Option<usize> {
+        let (z, w) = self.0.geometry(x[0], x[1]);
+        let (zw, wh) = self.plane(&z, &w);
+        let elbow = wh
+            .scale(self.0.eta)
+            .add_c(-self.0.l1)
+            .mul(wh)
+            .mul(z[2])
+            .sub(w[2].mul(zw));
+        branch_from_signs(Iv::new(self.0.eta, self.0.eta), elbow)
+    }
+    /// `g1 = ẑ_x W_y − ẑ_y W_x` (`ẑ_F` in the vertical plane through `W`) and the elbow
+    /// closure `|(η|W_h| − L1 − L3 cψ, W_z − L3 sψ)|² = L2²` over `2 L2`.
+    fn residual<T: Num>(&self, r: T, phi: T) -> ([T; 2], T) {
+        let a = &self.0;
+        let (z, w) = a.geometry(r, phi);
+        let (zw, wh) = self.plane(&z, &w);
+        let g1 = z[0].mul(w[1]).sub(z[1].mul(w[0]));
+        let reach = wh.scale(a.eta).add_c(-a.l1).sub(zw.div(wh).scale(a.l3));
+        let up = w[2].sub(z[2].scale(a.l3));
+        let g2 = reach
+            .sqr()
+            .add(up.sqr())
+            .add_c(-a.l2 * a.l2)
+            .scale(0.5 / a.l2);
+        ([g1, g2], T::cst(1.0))
+    }
+    fn exclude_below(&self) -> f64 {
+        f64::NEG_INFINITY
+    }
+    fn periodic(&self) -> [bool; 2] {
+        [false, true]
+    }
+}
+
 type Box2 = [Iv; 2];
 
 /// Outcome of one Krawczyk test.
@@ -2304,7 +2390,15 @@ fn articulated(
     // around −ŷ is at most half ŷ's angle from the vertical. If ŷ is within 2e-7 rad of
     // vertical, chart 2 is off and chart 1 alone cannot prove anything below N = n_min.
     let vertical = setup.y.z.abs().min(1.0).acos();
-    let chart2_r = CHART2_R.min((0.5 * vertical).tan());
+    // Near the vertical, with the arm plane defined everywhere, the band chart keeps its
+    // full width instead ([`ArtBand`]).
+    let band =
+        vertical < BAND_VERTICAL && setup.p.x.hypot(setup.p.y) > setup.l * (1.0 + 1e-6) + 1e-9;
+    let chart2_r = if band {
+        CHART2_R
+    } else {
+        CHART2_R.min((0.5 * vertical).tan())
+    };
     let use_chart2 = chart2_r > 1e-7;
     let n_min = if use_chart2 {
         chart2_n(chart2_r) * (1.0 - 1e-9)
@@ -2441,6 +2535,25 @@ fn articulated(
                 .iter()
                 .flat_map(|&a| phi_ranges.iter().map(move |&b| [a, b]))
                 .collect();
+            if band {
+                let chart = ArtBand(near);
+                let (roots, ok) = subdivide(&chart, boxes, &mut budget, MAX_REGION_TRIES, stats);
+                certified &= ok;
+                let mut distinct: Vec<Vector2<f64>> = Vec::new();
+                for r in roots {
+                    if !distinct.iter().any(|d| (d - r).amax() < 1e-9) {
+                        distinct.push(r);
+                    }
+                }
+                for r in distinct {
+                    stats.reduced_roots += 1;
+                    match chart.arm_at(r) {
+                        Some((t1, psi, w)) => out.push(arm_from(t1, psi, w)),
+                        None => stats.singular_skipped += 1,
+                    }
+                }
+                continue;
+            }
             let (roots, ok) = subdivide(&near, boxes, &mut budget, MAX_REGION_TRIES, stats);
             certified &= ok;
             let mut distinct: Vec<Vector2<f64>> = Vec::new();
@@ -2563,9 +2676,9 @@ fn vertical_forearm_family(
     (out, degenerate)
 }
 
-/// `ŷ` within this distance of the vertical (`|ŷ_h|`, the sine of the angle) is solved by
-/// [`articulated_vertical`]: about where the subdivision's second chart is off. Only a `ŷ`
-/// within [`VERTICAL_SNAP`] of the vertical is certified there.
+/// `ŷ` within this distance of the vertical (`|ŷ_h|`, the sine of the angle) and `P` within
+/// `L` of the first axis is solved by [`articulated_vertical`] (not certified unless within
+/// [`VERTICAL_SNAP`]): about where the subdivision's second chart is off there.
 pub const VERTICAL_Y: f64 = 2e-7;
 
 /// `ŷ` within this distance of the vertical (`|ŷ_h|`, four units of rounding) is vertical
@@ -2580,7 +2693,8 @@ pub const VERTICAL_SNAP: f64 = 4.0 * f64::EPSILON;
 /// family ([`vertical_forearm_family`]); every candidate finished (polished and FK-verified
 /// on the commanded pose) like the subdivision's. Certified when `|ŷ_h| ≤`
 /// [`VERTICAL_SNAP`], every root is isolated and the family is not degenerate; a `ŷ`
-/// tilted by at most [`VERTICAL_Y`] is solved as if vertical and the answer says it is not
+/// tilted by at most [`VERTICAL_Y`] (with `P` within `L` of the first axis, where the
+/// subdivision has no second chart) is solved as if vertical and the answer says it is not
 /// certified.
 /// `Ok(Err(reason))` when it gives up (a near-double root, `P` on the first axis, a root
 /// without an FK-verified solution): the caller runs the subdivision.
@@ -2724,7 +2838,12 @@ fn articulated_polynomial(
         l3,
         l: setup.l,
     };
-    if setup.y.x.hypot(setup.y.y) <= VERTICAL_Y {
+    // Exactly vertical (to rounding): the vertical reduction, certified. Tilted a little:
+    // the subdivision's band chart certifies where P is farther than L from the first
+    // axis ([`ArtBand`]); nearer, the vertical reduction's solutions, not certified.
+    let tilt = setup.y.x.hypot(setup.y.y);
+    let off_axis = setup.p.x.hypot(setup.p.y) > setup.l * (1.0 + 1e-6) + 1e-9;
+    if tilt <= VERTICAL_SNAP || (tilt <= VERTICAL_Y && !off_axis) {
         return articulated_vertical(setup, [l1, l2, l3], stats);
     }
     let p = [setup.p.x, setup.p.y, setup.p.z];

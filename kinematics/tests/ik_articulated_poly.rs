@@ -121,8 +121,14 @@ fn run(family: Family, n: usize, seed: u64) -> Tally {
             // The vertical-ŷ reduction uncertified (a tilt above rounding, a degenerate
             // vertical-forearm family): it must still hold the oracle's set.
             for s in &old.solutions {
+                // At a singular configuration (the vertical-forearm family at a tangency: a
+                // multiple root) the subdivision's Newton limits are loose representatives
+                // (FK within 1e-9 lets a root of order k move by about 1e-9^(1/k): 1e-7 to
+                // 1e-2 in the wrist at the round-angle poses), the closed form's exact.
+                let singular = r.det(&s.joints).is_ok_and(|d| d.abs() < 1e-6);
                 assert!(
-                    contains(&r, &new.solutions, &s.joints, 1e-7),
+                    contains(&r, &new.solutions, &s.joints, 1e-7)
+                        || (singular && contains(&r, &new.solutions, &s.joints, 2e-2)),
                     "{family:?} #{i} q = {q:?}: the subdivision's {:?} missing (uncertified: {:?})",
                     s.joints,
                     new.completeness().reasons

@@ -969,3 +969,71 @@ fn vertical_hand_axis_poses_are_certified_and_complete() {
     assert!(certified >= poses - 2, "{certified} of {poses} certified");
     assert!(total > 5 * poses, "{total} solutions");
 }
+
+/// The hand's y axis tilted from the vertical by 1e-12, 1e-6 and 1e-4 rad (the tilt of a
+/// calibrated tool frame on a task in world axes), `P` farther than `L` from the first axis:
+/// the subdivision with its band chart around the vertical forearm must certify (bar one
+/// pose per tilt), and hold every solution a 200-start LM search finds. Before the band
+/// chart, chart 2 shrank to `tan(tilt/2)` and up to a quarter of such poses hit the box cap
+/// (22 ms, not certified).
+#[test]
+fn nearly_vertical_hand_axis_poses_are_certified_by_the_band_chart() {
+    let robot = robot("articulated-duj");
+    let solver = complete::CompleteSolver::new(&robot).unwrap();
+    let mut rng = SplitMix64::new(47);
+    let lm = NumericOptions {
+        max_iterations: 40,
+        ..NumericOptions::default()
+    };
+    for tilt in [1e-12_f64, 1e-6, 1e-4] {
+        let (mut poses, mut certified, mut total) = (0, 0, 0);
+        while poses < 12 {
+            let q = uniform_q(&robot, &mut rng, (0.0, 0.0), (-PI, PI));
+            let mut target = robot.fk(&q).unwrap();
+            if target[(0, 3)].hypot(target[(1, 3)]) < 0.05 {
+                continue;
+            }
+            let (sa, ca) = rng.uniform(-PI, PI).sin_cos();
+            let up = if poses % 2 == 0 { 1.0 } else { -1.0 };
+            // x horizontal, y tilted from ±z towards x × (±z), z = x × y.
+            let (st, ct) = tilt.sin_cos();
+            let x = [ca, sa, 0.0];
+            let side = [sa * up, -ca * up, 0.0];
+            let y = [st * side[0], st * side[1], ct * up];
+            let z = [
+                x[1] * y[2] - x[2] * y[1],
+                x[2] * y[0] - x[0] * y[2],
+                x[0] * y[1] - x[1] * y[0],
+            ];
+            for r in 0..3 {
+                target[(r, 0)] = x[r];
+                target[(r, 1)] = y[r];
+                target[(r, 2)] = z[r];
+            }
+            poses += 1;
+            let answer = solver.solve(&target).unwrap();
+            check_set(&robot, &answer.solutions, &target);
+            if answer.certified {
+                certified += 1;
+            } else {
+                eprintln!("tilt {tilt:e}: {:?}", answer.completeness().reasons);
+            }
+            total += answer.solutions.len();
+            let found = numeric::many_start(&robot, &target, 200, 91 + poses as u64, &lm);
+            for s in &found {
+                assert_ne!(
+                    same_solution(&robot, &answer.solutions, &s.joints, &target),
+                    Match::None,
+                    "tilt {tilt:e}: LM found {:?}, not in the answer ({} solutions)",
+                    s.joints,
+                    answer.solutions.len()
+                );
+            }
+        }
+        eprintln!("tilt {tilt:e}: {poses} poses, {certified} certified, {total} solutions");
+        assert!(
+            certified >= poses - 1,
+            "tilt {tilt:e}: {certified} of {poses}"
+        );
+    }
+}

@@ -2793,7 +2793,7 @@ fn vertical_roots(
     use crate::ik::articulated_vertical::{Closure, MAX_ROOTS, isolate};
     let (p, l) = (setup.p, setup.l);
     let rho = p.x.hypot(p.y);
-    if !(rho > 1e-9 * (l1 + l2 + l3)) {
+    if rho.is_nan() || rho <= 1e-9 * (l1 + l2 + l3) {
         return Err("ŷ vertical with P on the first axis: θ1 is not fixed by the pose".into());
     }
     let y_z = if setup.y.z < 0.0 { -1.0 } else { 1.0 };

@@ -145,3 +145,46 @@ fn home_poses_say_that_solutions_merge_there() {
         );
     }
 }
+
+/// Poses with the hand's y axis vertical (`--rpy ±90,0,a`: roll ±90° turns y onto ±z, up to
+/// the 6e-17 of `cos(π/2)`), the usual orientation of a task written in world axes: `--all`
+/// must say the set is certified, and every solution must reproduce the commanded pose
+/// through `kin fk`.
+#[test]
+fn vertical_hand_axis_answers_are_certified() {
+    for rpy in ["90,0,37", "-90,0,120"] {
+        let v = json(&[
+            "ik",
+            "--robot",
+            "articulated-duj",
+            "--xyz",
+            "0.9,0.3,0.4",
+            "--rpy",
+            rpy,
+            "--deg",
+            "--all",
+            "--json",
+        ]);
+        assert_eq!(v["complete"]["certified"], true, "{rpy}: {}", v["complete"]);
+        let target: Vec<f64> = v["pose"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .flat_map(|row| row.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()))
+            .collect();
+        let joints = solutions(&v);
+        assert!(joints.len() >= 8, "{rpy}: {} solutions", joints.len());
+        for q in &joints {
+            let text: Vec<String> = q.iter().map(|x| x.to_string()).collect();
+            let pose: Vec<f64> = pose_of("articulated-duj", &text.join(","))
+                .split(',')
+                .map(|x| x.parse().unwrap())
+                .collect();
+            let err = pose
+                .iter()
+                .zip(&target)
+                .fold(0.0f64, |m, (a, b)| m.max((a - b).abs()));
+            assert!(err < 1e-9, "{rpy}: {q:?} misses the pose by {err}");
+        }
+    }
+}

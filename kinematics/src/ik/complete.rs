@@ -148,13 +148,13 @@
 //! verifies is returned; [`CompleteSolve::certified`] is `false` then (near-double roots:
 //! two solutions merging at a tangency or at an arm/coupled singularity). The work is capped
 //! at [`MAX_BOXES`] boxes per pose; at the cap the boxes left get a Newton run from their
-//! centres and the answer is not certified ([`CompleteSolve::capped`]). With `ŷ` within
-//! [`BAND_VERTICAL`] of the vertical and `P` farther than `L` from the first axis, chart 2
-//! takes the arm plane from `W` instead of `ẑ_F` ([`ArtBand`]), which keeps it regular at a
-//! vertical forearm and at its full width (chart 2 proper must shrink to `tan(α/2)` around
-//! `−ŷ` to keep a vertical forearm out, and chart 1 was left the region down to `N ≈ α`:
-//! at tilts of 1e-6–1e-4 rad it hit the cap on up to a quarter of the poses, 10–35 ms). Else,
-//! if `ŷ` is within `2e-7` rad of the vertical, chart 2 is off and a chart-1 box discarded for `N < 2e-7` also
+//! centres and the answer is not certified ([`CompleteSolve::capped`]). With `P` farther
+//! than `L` from the first axis, chart 2 takes the arm plane from `W` instead of `ẑ_F`
+//! ([`ArtBand`]), which keeps it regular at a vertical forearm and at its full width whatever
+//! the tilt of `ŷ` (chart 2 proper must shrink to `tan(α/2)` around `−ŷ` to keep a vertical
+//! forearm out, and chart 1 was left the region down to `N ≈ α`: at tilts of 1e-6–1e-4 rad
+//! it hit the cap on up to a quarter of the poses, 10–35 ms). Nearer the axis, if `ŷ` is
+//! within `2e-7` rad of the vertical, chart 2 is off and a chart-1 box discarded for `N < 2e-7` also
 //! makes the answer uncertified; the τ = 0 family is then a vertical forearm with the offset
 //! horizontal, solved in closed form (the forearm origin on a horizontal circle around `P`,
 //! the elbow closing for at most four `|W_h|`) so that its solutions are returned. A capped
@@ -1698,17 +1698,15 @@ impl Chart for ArtNear {
 /// same unknowns `(r, φ)`, `ẑ_F` and `W` as [`ArtNear`], but `e = η W_h/|W_h|`, so that
 /// `(cψ, sψ) = (η ẑ_F,h·W_h/|W_h|, ẑ_{F,z})`. A vertical forearm (`ẑ_F,h = 0`, where
 /// [`ArtNear`]'s `e` is undefined and its `g1, g2` vanish together) is then a regular point:
-/// it lies in every vertical plane, and the elbow closes or not. Used where `ŷ` is so close
-/// to the vertical that [`ArtNear`] would have to shrink around `−ŷ` to keep a vertical
-/// forearm out ([`BAND_VERTICAL`]), and only with `P` farther than `L` from the first axis
-/// (`|W_h| ≥ ρ − L > 0`: the arm plane is defined on the whole chart).
+/// it lies in every vertical plane, and the elbow closes or not. So the chart needs no
+/// shrinking when `ŷ` is near the vertical ([`ArtNear`] must keep a vertical forearm out,
+/// radius `tan(α/2)`, which left chart 1 the region down to `N ≈ α`: at tilts of 1e-6–1e-4
+/// rad the subdivision hit its cap on up to a quarter of the poses), and it is also the
+/// cheaper chart elsewhere (the poses with a solution at `c5 c6 = 0`, q5 = ±90°: median 0.81
+/// against 0.97 ms, maximum 19 against 35 ms on 400 of them). Used wherever `P` is farther
+/// than `L` from the first axis, so that `|W_h| ≥ ρ − L > 0` on the whole chart (the arm
+/// plane is defined everywhere); [`ArtNear`] otherwise.
 struct ArtBand(ArtNear);
-
-/// `ŷ` closer to the vertical than this angle (radians) uses [`ArtBand`] for chart 2 when `P`
-/// is farther than `L` from the first axis: [`ArtNear`] would have to be narrower than
-/// [`CHART2_R`] there (its radius `tan(α/2)`), and chart 1 then has to go down to `N ≈ α`,
-/// where it is slow (the subdivision hit its cap on up to a quarter of such poses).
-pub const BAND_VERTICAL: f64 = 0.1;
 
 impl ArtBand {
     /// `(η ẑ_F,h·W_h, |W_h|)`: `cψ |W_h|` and the distance of the forearm origin from axis 1.
@@ -2386,14 +2384,14 @@ fn articulated(
     // Chart 1. θ1 can only lie where |e⊥·P| ≤ L (e⊥·W = 0 and W = P − L u): two arcs of
     // half-width asin(L/ρ) around the azimuth of P and its opposite, or the whole circle
     // when P is within L of the first axis.
-    // Chart 2 must keep away from a vertical forearm (θ1 undefined by ẑ_F there): its cone
-    // around −ŷ is at most half ŷ's angle from the vertical. If ŷ is within 2e-7 rad of
-    // vertical, chart 2 is off and chart 1 alone cannot prove anything below N = n_min.
+    // Chart 2 proper ([`ArtNear`], P within L of the first axis) must keep away from a
+    // vertical forearm (θ1 undefined by ẑ_F there): its cone around −ŷ is at most half ŷ's
+    // angle from the vertical. If ŷ is then within 2e-7 rad of vertical, chart 2 is off and
+    // chart 1 alone cannot prove anything below N = n_min.
     let vertical = setup.y.z.abs().min(1.0).acos();
-    // Near the vertical, with the arm plane defined everywhere, the band chart keeps its
-    // full width instead ([`ArtBand`]).
-    let band =
-        vertical < BAND_VERTICAL && setup.p.x.hypot(setup.p.y) > setup.l * (1.0 + 1e-6) + 1e-9;
+    // With the arm plane defined everywhere (P farther than L from the first axis), chart 2
+    // takes it from W and keeps its full width ([`ArtBand`]).
+    let band = setup.p.x.hypot(setup.p.y) > setup.l * (1.0 + 1e-6) + 1e-9;
     let chart2_r = if band {
         CHART2_R
     } else {

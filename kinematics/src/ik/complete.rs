@@ -191,8 +191,9 @@
 //! machine while other builds ran)
 //! Cartesian and Cylindrical II ≈ 5 µs median, 6 µs p99; Cylindrical I 16 µs median, 28 µs
 //! p99; spherical 25 µs median, 28 µs p99 (an older run). Articulated, re-run 2026-12-15 with
-//! the θ1 polynomial first: 11 µs median, 2.2 ms p99, 41 ms max (subdivision boxes: 0 median,
-//! 804 p99, 9,512 max; none hit [`MAX_BOXES`], none uncertified); the tail is the poses the
+//! the θ1 polynomial first and the band chart ([`ArtBand`]): 11 µs median, 1.95 ms p99, 7.9 ms
+//! max (subdivision boxes: 0 median, 673 p99, 2,903 max; none hit [`MAX_BOXES`], none
+//! uncertified; before the band chart 2.2 ms, 41 ms, 804, 9,512); the tail is the poses the
 //! polynomial path leaves to the subdivision — this family's exact ±90° wrist angles put
 //! solutions on the wrist singularity `c5 c6 = 0`, and exact 0 or 180° elbows put two
 //! solutions within far less than a box width of each other (θ3 at the arm's elbow

@@ -971,11 +971,11 @@ fn vertical_hand_axis_poses_are_certified_and_complete() {
 }
 
 /// The hand's y axis tilted from the vertical by 1e-12, 1e-6 and 1e-4 rad (the tilt of a
-/// calibrated tool frame on a task in world axes), `P` farther than `L` from the first axis:
-/// the subdivision with its band chart around the vertical forearm must certify (bar one
-/// pose per tilt), and hold every solution a 200-start LM search finds. Before the band
-/// chart, chart 2 shrank to `tan(tilt/2)` and up to a quarter of such poses hit the box cap
-/// (22 ms, not certified).
+/// calibrated tool frame on a task in world axes), `P` farther than `L` from the first axis,
+/// and at 1e-12 and 1e-6 also within `L` of it: the subdivision with its band chart around
+/// the vertical forearm must certify (bar one pose per case), and hold every solution a
+/// 200-start LM search finds. Before the band chart, chart 2 shrank to `tan(tilt/2)` and up
+/// to a quarter of such poses hit the box cap (22 ms, not certified).
 #[test]
 fn nearly_vertical_hand_axis_poses_are_certified_by_the_band_chart() {
     let robot = robot("articulated-duj");
@@ -985,12 +985,21 @@ fn nearly_vertical_hand_axis_poses_are_certified_by_the_band_chart() {
         max_iterations: 40,
         ..NumericOptions::default()
     };
-    for tilt in [1e-12_f64, 1e-6, 1e-4] {
+    // (tilt, poses with P within L = 0.041 m of the first axis, count)
+    let cases = [
+        (1e-12_f64, false, 12),
+        (1e-6, false, 12),
+        (1e-4, false, 12),
+        (1e-12, true, 6),
+        (1e-6, true, 6),
+    ];
+    for (tilt, near_axis, count) in cases {
         let (mut poses, mut certified, mut total) = (0, 0, 0);
-        while poses < 12 {
+        while poses < count {
             let q = uniform_q(&robot, &mut rng, (0.0, 0.0), (-PI, PI));
             let mut target = robot.fk(&q).unwrap();
-            if target[(0, 3)].hypot(target[(1, 3)]) < 0.05 {
+            let rho = target[(0, 3)].hypot(target[(1, 3)]);
+            if (near_axis && rho >= 0.041) || (!near_axis && rho < 0.05) {
                 continue;
             }
             let (sa, ca) = rng.uniform(-PI, PI).sin_cos();
@@ -1030,7 +1039,9 @@ fn nearly_vertical_hand_axis_poses_are_certified_by_the_band_chart() {
                 );
             }
         }
-        eprintln!("tilt {tilt:e}: {poses} poses, {certified} certified, {total} solutions");
+        eprintln!(
+            "tilt {tilt:e}, near the axis {near_axis}: {poses} poses, {certified} certified, {total} solutions"
+        );
         assert!(
             certified >= poses - 1,
             "tilt {tilt:e}: {certified} of {poses}"

@@ -112,10 +112,10 @@
 //! certificate ([`crate::ik::articulated_vertical`]; [`Reduction::VerticalHand`]); the
 //! vertical-forearm family (`N = 0`, below) in closed form. Certified when `|ŷ_h| ≤`
 //! [`VERTICAL_SNAP`] (four units of rounding) and the family is not at a tangency. A larger
-//! tilt goes to the subdivision, whose second chart near the vertical is [`ArtBand`]
-//! (regular at a vertical forearm) — except with `P` within `L` of the first axis, where a
-//! tilt up to [`VERTICAL_Y`] is solved as vertical, polished on the pose, and said not to be
-//! certified. It gives up to the subdivision at a near-double root, with `P` on the first
+//! tilt goes to the subdivision, whose second chart is then [`ArtBand`] (regular at a
+//! vertical forearm) — except where that chart would reach the first axis
+//! ([`band_chart_applies`]), where a tilt up to [`VERTICAL_Y`] is solved as vertical,
+//! polished on the pose, and said not to be certified. It gives up to the subdivision at a near-double root, with `P` on the first
 //! axis, or at a continuum (θ6 = ±90°). Before it, a quarter of such poses hit the
 //! subdivision's box cap (22 ms, not certified, some solutions lost).
 //!
@@ -153,7 +153,8 @@
 //! ([`ArtBand`]), which keeps it regular at a vertical forearm and at its full width whatever
 //! the tilt of `ŷ` (chart 2 proper must shrink to `tan(α/2)` around `−ŷ` to keep a vertical
 //! forearm out, and chart 1 was left the region down to `N ≈ α`: at tilts of 1e-6–1e-4 rad
-//! it hit the cap on up to a quarter of the poses, 10–35 ms). Nearer the axis, if `ŷ` is
+//! it hit the cap on up to a quarter of the poses, 10–35 ms); nearer the axis too where no
+//! forearm origin of the chart is on the axis ([`band_chart_applies`]). Otherwise, if `ŷ` is
 //! within `2e-7` rad of the vertical, chart 2 is off and a chart-1 box discarded for `N < 2e-7` also
 //! makes the answer uncertified; the τ = 0 family is then a vertical forearm with the offset
 //! horizontal, solved in closed form (the forearm origin on a horizontal circle around `P`,
@@ -1706,8 +1707,30 @@ impl Chart for ArtNear {
 /// cheaper chart elsewhere (the poses with a solution at `c5 c6 = 0`, q5 = ±90°: median 0.81
 /// against 0.97 ms, maximum 19 against 35 ms on 400 of them). Used wherever `P` is farther
 /// than `L` from the first axis, so that `|W_h| ≥ ρ − L > 0` on the whole chart (the arm
-/// plane is defined everywhere); [`ArtNear`] otherwise.
+/// plane is defined everywhere), or nearer where the chart keeps clear of the axis
+/// ([`band_chart_applies`]); [`ArtNear`] otherwise.
 struct ArtBand(ArtNear);
+
+/// Whether [`ArtBand`] may serve as chart 2: no forearm origin `W = P − L u` of the chart is
+/// on the first axis. True when `P` is farther than `L` from the axis (`|W_h| ≥ ρ − L`);
+/// nearer, `W_h = 0` needs `u_h = P_h / L`, i.e. one of the two offset directions
+/// `u* = (P_h/L, ±sqrt(1 − ρ²/L²))`, and the chart only holds offsets with `|u·ŷ| ≤ 0.027`
+/// (`N = 2|u·ŷ|` below [`chart2_n`]`(1.053 CHART2_R)`), so `|u*·ŷ| > 0.1` for both keeps the
+/// axis out with room for the boxes' overestimation. (Near the axis with `ŷ` tilted from
+/// the vertical this is the case that hit the box cap with chart 2 proper shrunk.)
+fn band_chart_applies(setup: &Setup<'_>) -> bool {
+    let (p, y, l) = (setup.p, setup.y, setup.l);
+    let rho = p.x.hypot(p.y);
+    if rho > l * (1.0 + 1e-6) + 1e-9 {
+        return true;
+    }
+    if l == 0.0 {
+        return false;
+    }
+    let uz = (1.0 - (rho / l).powi(2)).max(0.0).sqrt();
+    let uh_y = (p.x * y.x + p.y * y.y) / l;
+    [uz, -uz].iter().all(|&z| (uh_y + z * y.z).abs() > 0.1)
+}
 
 impl ArtBand {
     /// `(η ẑ_F,h·W_h, |W_h|)`: `cψ |W_h|` and the distance of the forearm origin from axis 1.
@@ -2390,9 +2413,9 @@ fn articulated(
     // angle from the vertical. If ŷ is then within 2e-7 rad of vertical, chart 2 is off and
     // chart 1 alone cannot prove anything below N = n_min.
     let vertical = setup.y.z.abs().min(1.0).acos();
-    // With the arm plane defined everywhere (P farther than L from the first axis), chart 2
-    // takes it from W and keeps its full width ([`ArtBand`]).
-    let band = setup.p.x.hypot(setup.p.y) > setup.l * (1.0 + 1e-6) + 1e-9;
+    // With the arm plane defined everywhere on chart 2, it takes the plane from W and keeps
+    // its full width ([`ArtBand`]).
+    let band = band_chart_applies(setup);
     let chart2_r = if band {
         CHART2_R
     } else {
@@ -2675,9 +2698,11 @@ fn vertical_forearm_family(
     (out, degenerate)
 }
 
-/// `ŷ` within this distance of the vertical (`|ŷ_h|`, the sine of the angle) and `P` within
-/// `L` of the first axis is solved by [`articulated_vertical`] (not certified unless within
-/// [`VERTICAL_SNAP`]): about where the subdivision's second chart is off there.
+/// `ŷ` within this distance of the vertical (`|ŷ_h|`, the sine of the angle) where the band
+/// chart does not apply ([`band_chart_applies`]: `P` within `L` of the first axis and an
+/// offset direction putting the forearm origin on it near the band) is solved by
+/// [`articulated_vertical`] (not certified unless within [`VERTICAL_SNAP`]): about where
+/// the subdivision's second chart is off there.
 pub const VERTICAL_Y: f64 = 2e-7;
 
 /// `ŷ` within this distance of the vertical (`|ŷ_h|`, four units of rounding) is vertical
@@ -2692,9 +2717,8 @@ pub const VERTICAL_SNAP: f64 = 4.0 * f64::EPSILON;
 /// family ([`vertical_forearm_family`]); every candidate finished (polished and FK-verified
 /// on the commanded pose) like the subdivision's. Certified when `|ŷ_h| ≤`
 /// [`VERTICAL_SNAP`], every root is isolated and the family is not degenerate; a `ŷ`
-/// tilted by at most [`VERTICAL_Y`] (with `P` within `L` of the first axis, where the
-/// subdivision has no second chart) is solved as if vertical and the answer says it is not
-/// certified.
+/// tilted by at most [`VERTICAL_Y`] where the subdivision has no second chart (see
+/// [`VERTICAL_Y`]) is solved as if vertical and the answer says it is not certified.
 /// `Ok(Err(reason))` when it gives up (a near-double root, `P` on the first axis, a root
 /// without an FK-verified solution): the caller runs the subdivision.
 fn articulated_vertical(
@@ -2838,11 +2862,10 @@ fn articulated_polynomial(
         l: setup.l,
     };
     // Exactly vertical (to rounding): the vertical reduction, certified. Tilted a little:
-    // the subdivision's band chart certifies where P is farther than L from the first
-    // axis ([`ArtBand`]); nearer, the vertical reduction's solutions, not certified.
+    // the subdivision's band chart certifies where it applies ([`band_chart_applies`]);
+    // elsewhere the vertical reduction's solutions, not certified.
     let tilt = setup.y.x.hypot(setup.y.y);
-    let off_axis = setup.p.x.hypot(setup.p.y) > setup.l * (1.0 + 1e-6) + 1e-9;
-    if tilt <= VERTICAL_SNAP || (tilt <= VERTICAL_Y && !off_axis) {
+    if tilt <= VERTICAL_SNAP || (tilt <= VERTICAL_Y && !band_chart_applies(setup)) {
         return articulated_vertical(setup, [l1, l2, l3], stats);
     }
     let p = [setup.p.x, setup.p.y, setup.p.z];

@@ -892,6 +892,52 @@ fn vertical_hand_axis_keeps_the_vertical_forearm_solutions() {
     }
 }
 
+/// Replaces `target`'s rotation: x horizontal at `azimuth`, y tilted by `tilt` from the
+/// vertical `(0, 0, up)` towards `x × (0, 0, up)`, z = x × y (exact zeros in `ŷ_h` at tilt 0).
+fn with_hand_axes(target: &mut Matrix4<f64>, azimuth: f64, up: f64, tilt: f64) {
+    let (sa, ca) = azimuth.sin_cos();
+    let (st, ct) = tilt.sin_cos();
+    let x = [ca, sa, 0.0];
+    let side = [sa * up, -ca * up, 0.0];
+    let y = [st * side[0], st * side[1], ct * up];
+    let z = [
+        x[1] * y[2] - x[2] * y[1],
+        x[2] * y[0] - x[0] * y[2],
+        x[0] * y[1] - x[1] * y[0],
+    ];
+    for r in 0..3 {
+        target[(r, 0)] = x[r];
+        target[(r, 1)] = y[r];
+        target[(r, 2)] = z[r];
+    }
+}
+
+/// Every solution a 200-start LM search (seeded by `seed`) finds for `target` is in `set`;
+/// returns how many it found.
+fn lm_solutions_are_in(
+    robot: &dyn Kinematics,
+    set: &[Solution],
+    target: &Matrix4<f64>,
+    seed: u64,
+    what: &str,
+) -> usize {
+    let lm = NumericOptions {
+        max_iterations: 40,
+        ..NumericOptions::default()
+    };
+    let found = numeric::many_start(robot, target, 200, seed, &lm);
+    for s in &found {
+        assert_ne!(
+            same_solution(robot, set, &s.joints, target),
+            Match::None,
+            "{what}: LM found {:?}, not in the answer ({} solutions)",
+            s.joints,
+            set.len()
+        );
+    }
+    found.len()
+}
+
 /// The hand's y axis exactly vertical (`ŷ = ±z`, the pose's other axes at a random azimuth,
 /// the position of a random configuration's): the common pose of tasks written in world
 /// axes, where the θ1 polynomial degenerates and the subdivision's second chart is off.
@@ -905,10 +951,6 @@ fn vertical_hand_axis_poses_are_certified_and_complete() {
     let robot = robot("articulated-duj");
     let solver = complete::CompleteSolver::new(&robot).unwrap();
     let mut rng = SplitMix64::new(31);
-    let lm = NumericOptions {
-        max_iterations: 40,
-        ..NumericOptions::default()
-    };
     let (mut certified, mut equal_to_subdivision, mut total, mut lm_found) = (0, 0, 0, 0);
     let poses = 24;
     for k in 0..poses {
@@ -916,14 +958,7 @@ fn vertical_hand_axis_poses_are_certified_and_complete() {
         let mut target = robot.fk(&q).unwrap();
         let azimuth = rng.uniform(-PI, PI);
         let up = if k % 2 == 0 { 1.0 } else { -1.0 };
-        // Columns x = (cos a, sin a, 0), y = (0, 0, ±1), z = x × y: exact zeros in ŷ_h.
-        let (sa, ca) = azimuth.sin_cos();
-        let columns = [[ca, sa, 0.0], [0.0, 0.0, up], [sa * up, -ca * up, 0.0]];
-        for (c, col) in columns.iter().enumerate() {
-            for r in 0..3 {
-                target[(r, c)] = col[r];
-            }
-        }
+        with_hand_axes(&mut target, azimuth, up, 0.0);
         let answer = solver.solve(&target).unwrap();
         assert_eq!(
             answer.reduction,
@@ -951,17 +986,13 @@ fn vertical_hand_axis_poses_are_certified_and_complete() {
             assert_eq!(sub.solutions.len(), answer.solutions.len(), "pose {k}");
             equal_to_subdivision += 1;
         }
-        let found = numeric::many_start(&robot, &target, 200, 77 + k as u64, &lm);
-        lm_found += found.len();
-        for s in &found {
-            assert_ne!(
-                same_solution(&robot, &answer.solutions, &s.joints, &target),
-                Match::None,
-                "pose {k}: LM found {:?}, not in the answer ({} solutions)",
-                s.joints,
-                answer.solutions.len()
-            );
-        }
+        lm_found += lm_solutions_are_in(
+            &robot,
+            &answer.solutions,
+            &target,
+            77 + k as u64,
+            &format!("pose {k}"),
+        );
     }
     eprintln!(
         "vertical ŷ: {poses} poses, {certified} certified, {total} solutions, {lm_found} LM solutions, {equal_to_subdivision} equal to a certified subdivision"
@@ -981,10 +1012,6 @@ fn nearly_vertical_hand_axis_poses_are_certified_by_the_band_chart() {
     let robot = robot("articulated-duj");
     let solver = complete::CompleteSolver::new(&robot).unwrap();
     let mut rng = SplitMix64::new(47);
-    let lm = NumericOptions {
-        max_iterations: 40,
-        ..NumericOptions::default()
-    };
     // (tilt, poses with P within L = 0.041 m of the first axis, count)
     let cases = [
         (1e-12_f64, false, 12),
@@ -1002,23 +1029,9 @@ fn nearly_vertical_hand_axis_poses_are_certified_by_the_band_chart() {
             if (near_axis && rho >= 0.041) || (!near_axis && rho < 0.05) {
                 continue;
             }
-            let (sa, ca) = rng.uniform(-PI, PI).sin_cos();
+            let azimuth = rng.uniform(-PI, PI);
             let up = if poses % 2 == 0 { 1.0 } else { -1.0 };
-            // x horizontal, y tilted from ±z towards x × (±z), z = x × y.
-            let (st, ct) = tilt.sin_cos();
-            let x = [ca, sa, 0.0];
-            let side = [sa * up, -ca * up, 0.0];
-            let y = [st * side[0], st * side[1], ct * up];
-            let z = [
-                x[1] * y[2] - x[2] * y[1],
-                x[2] * y[0] - x[0] * y[2],
-                x[0] * y[1] - x[1] * y[0],
-            ];
-            for r in 0..3 {
-                target[(r, 0)] = x[r];
-                target[(r, 1)] = y[r];
-                target[(r, 2)] = z[r];
-            }
+            with_hand_axes(&mut target, azimuth, up, tilt);
             poses += 1;
             let answer = solver.solve(&target).unwrap();
             check_set(&robot, &answer.solutions, &target);
@@ -1028,16 +1041,13 @@ fn nearly_vertical_hand_axis_poses_are_certified_by_the_band_chart() {
                 eprintln!("tilt {tilt:e}: {:?}", answer.completeness().reasons);
             }
             total += answer.solutions.len();
-            let found = numeric::many_start(&robot, &target, 200, 91 + poses as u64, &lm);
-            for s in &found {
-                assert_ne!(
-                    same_solution(&robot, &answer.solutions, &s.joints, &target),
-                    Match::None,
-                    "tilt {tilt:e}: LM found {:?}, not in the answer ({} solutions)",
-                    s.joints,
-                    answer.solutions.len()
-                );
-            }
+            lm_solutions_are_in(
+                &robot,
+                &answer.solutions,
+                &target,
+                91 + poses as u64,
+                &format!("tilt {tilt:e}"),
+            );
         }
         eprintln!(
             "tilt {tilt:e}, near the axis {near_axis}: {poses} poses, {certified} certified, {total} solutions"

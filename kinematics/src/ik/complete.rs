@@ -1738,20 +1738,6 @@ impl ArtBand {
         let zw = z[0].mul(w[0]).add(z[1].mul(w[1])).scale(self.0.eta);
         (zw, w[0].sqr().add(w[1].sqr()).sqrt())
     }
-
-    /// The arm at a root `x`: `(θ1, ψ, W)` in reference variables; `None` if the forearm
-    /// origin is on the first axis.
-    fn arm_at(&self, x: Vector2<f64>) -> Option<(f64, f64, Vector3<f64>)> {
-        let eta = self.0.eta;
-        let (z, w) = self.0.geometry(x.x, x.y);
-        let wh = w[0].hypot(w[1]);
-        if wh == 0.0 {
-            return None;
-        }
-        let cp = eta * (z[0] * w[0] + z[1] * w[1]) / wh;
-        let t1 = (eta * w[1]).atan2(eta * w[0]);
-        Some((t1, z[2].atan2(cp), Vector3::new(w[0], w[1], w[2])))
-    }
 }
 
 impl Chart for ArtBand {
@@ -2557,50 +2543,86 @@ fn articulated(
                 .iter()
                 .flat_map(|&a| phi_ranges.iter().map(move |&b| [a, b]))
                 .collect();
-            if band {
-                let chart = ArtBand(near);
-                let (roots, ok) = subdivide(&chart, boxes, &mut budget, MAX_REGION_TRIES, stats);
-                certified &= ok;
-                let mut distinct: Vec<Vector2<f64>> = Vec::new();
-                for r in roots {
-                    if !distinct.iter().any(|d| (d - r).amax() < 1e-9) {
-                        distinct.push(r);
-                    }
-                }
-                for r in distinct {
-                    stats.reduced_roots += 1;
-                    match chart.arm_at(r) {
-                        Some((t1, psi, w)) => out.push(arm_from(t1, psi, w)),
-                        None => stats.singular_skipped += 1,
-                    }
-                }
-                continue;
-            }
-            let (roots, ok) = subdivide(&near, boxes, &mut budget, MAX_REGION_TRIES, stats);
-            certified &= ok;
-            let mut distinct: Vec<Vector2<f64>> = Vec::new();
-            for r in roots {
-                if !distinct.iter().any(|d| (d - r).amax() < 1e-9) {
-                    distinct.push(r);
-                }
-            }
-            for r in distinct {
-                stats.reduced_roots += 1;
-                let (z, w) = near.geometry(r.x, r.y);
-                let zh = z[0].hypot(z[1]);
-                if zh == 0.0 {
-                    stats.singular_skipped += 1;
-                    continue;
-                }
-                let t1 = (eta * z[1]).atan2(eta * z[0]);
-                let psi = z[2].atan2(eta * zh);
-                out.push(arm_from(t1, psi, Vector3::new(w[0], w[1], w[2])));
-            }
+            certified &= if band {
+                chart2_candidates(
+                    &ArtBand(near),
+                    boxes,
+                    &mut budget,
+                    stats,
+                    &arm_from,
+                    &mut out,
+                )
+            } else {
+                chart2_candidates(&near, boxes, &mut budget, stats, &arm_from, &mut out)
+            };
         }
     }
     stats.certified &= certified;
     out.extend(capped_near_vertical(setup, [l1, l2, l3], stats));
     Ok(out)
+}
+
+/// A chart of the wrist-singularity neighbourhood ([`ArtNear`], [`ArtBand`]): the arm at a
+/// root.
+trait Chart2: Chart {
+    /// `(θ1, ψ, W)` in reference variables at the root `x`; `None` where θ1 is undefined.
+    fn arm_at(&self, x: Vector2<f64>) -> Option<(f64, f64, Vector3<f64>)>;
+}
+
+impl Chart2 for ArtNear {
+    fn arm_at(&self, x: Vector2<f64>) -> Option<(f64, f64, Vector3<f64>)> {
+        let (z, w) = self.geometry(x.x, x.y);
+        let zh = z[0].hypot(z[1]);
+        if zh == 0.0 {
+            return None;
+        }
+        let t1 = (self.eta * z[1]).atan2(self.eta * z[0]);
+        let psi = z[2].atan2(self.eta * zh);
+        Some((t1, psi, Vector3::new(w[0], w[1], w[2])))
+    }
+}
+
+impl Chart2 for ArtBand {
+    /// `None` if the forearm origin is on the first axis.
+    fn arm_at(&self, x: Vector2<f64>) -> Option<(f64, f64, Vector3<f64>)> {
+        let eta = self.0.eta;
+        let (z, w) = self.0.geometry(x.x, x.y);
+        let wh = w[0].hypot(w[1]);
+        if wh == 0.0 {
+            return None;
+        }
+        let cp = eta * (z[0] * w[0] + z[1] * w[1]) / wh;
+        let t1 = (eta * w[1]).atan2(eta * w[0]);
+        Some((t1, z[2].atan2(cp), Vector3::new(w[0], w[1], w[2])))
+    }
+}
+
+/// Subdivides one chart-2 chart from `boxes` and appends the arm candidate of each distinct
+/// root to `out` (a root where θ1 is undefined counted as skipped); whether every box was
+/// decided.
+fn chart2_candidates<C: Chart2>(
+    chart: &C,
+    boxes: Vec<Box2>,
+    budget: &mut usize,
+    stats: &mut CompleteSolve,
+    arm_from: &dyn Fn(f64, f64, Vector3<f64>) -> Candidate,
+    out: &mut Vec<Candidate>,
+) -> bool {
+    let (roots, ok) = subdivide(chart, boxes, budget, MAX_REGION_TRIES, stats);
+    let mut distinct: Vec<Vector2<f64>> = Vec::new();
+    for r in roots {
+        if !distinct.iter().any(|d| (d - r).amax() < 1e-9) {
+            distinct.push(r);
+        }
+    }
+    for r in distinct {
+        stats.reduced_roots += 1;
+        match chart.arm_at(r) {
+            Some((t1, psi, w)) => out.push(arm_from(t1, psi, w)),
+            None => stats.singular_skipped += 1,
+        }
+    }
+    ok
 }
 
 /// `ŷ` within this distance of the vertical (`|ŷ_h|`) has its vertical-ŷ candidates added

@@ -2633,8 +2633,9 @@ pub const NEAR_VERTICAL_Y: f64 = 1e-3;
 /// [`NEAR_VERTICAL_Y`] of the vertical — the boxes pile up against the vertical forearm
 /// there — the candidates of the exactly vertical pose ([`vertical_roots`],
 /// [`vertical_forearm_family`]): the solutions move by about `L·tilt/N` from them, within
-/// reach of the polish in [`finish`], so the uncertified answer still holds them (at a tilt
-/// of 1e-6 rad, 74 of 5,376 solutions on 400 random positions were missing without them).
+/// reach of the polish in [`finish`], so the uncertified answer still holds them (before the
+/// band chart, at a tilt of 1e-6 rad, 74 of 5,376 solutions on 400 random positions were
+/// missing without them; with it the cap is no longer hit on those positions).
 fn capped_near_vertical(
     setup: &Setup<'_>,
     lengths: [f64; 3],
